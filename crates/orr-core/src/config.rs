@@ -1,0 +1,306 @@
+//! The recogniser's configuration: data with defaults (the paper preset), parsed from TOML and validated.
+
+use dnf_core::{Border, DEFAULT_CUTOFF, Engine, FieldParams, Grid, KernelSpec};
+use serde::{Deserialize, Serialize};
+
+use crate::RigidTransform;
+
+/// A configuration that cannot be used, naming the key and the reason.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum ConfigError {
+    /// The TOML text does not parse into the expected shape (unknown key, wrong type, ...).
+    #[error("invalid config: {0}")]
+    Parse(String),
+    /// A value broke its rule.
+    #[error("{key} {reason}")]
+    Invalid {
+        /// Dotted key, e.g. `recognizer.field.tau_secs`.
+        key: String,
+        /// What is wrong, e.g. `must be finite and > 0 s, got -1`.
+        reason: String,
+    },
+}
+
+/// The table area the field covers.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct TableConfig {
+    /// Extent along x, metres.
+    pub width_m: f64,
+    /// Extent along y, metres.
+    pub depth_m: f64,
+    /// Field cell size, metres.
+    pub cell_size_m: f64,
+}
+
+impl Default for TableConfig {
+    fn default() -> Self {
+        Self { width_m: 2.0, depth_m: 1.0, cell_size_m: 0.05 }
+    }
+}
+
+/// How a modality's hit-point variance is chosen.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum VarianceMode {
+    /// Always `variance_m2` (the paper).
+    #[default]
+    Fixed,
+    /// From `angular_sigma_rad`, the ray's length and incidence, never below `variance_m2` (rays only).
+    Derived,
+}
+
+/// A cue source: data, not a code path. Cues name their modality by index into the configured list.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ModalityConfig {
+    /// Name, e.g. `gaze`.
+    pub name: String,
+    /// Variance of the gesture map's Gaussian, square metres.
+    pub variance_m2: f64,
+    /// Weight of this modality in the fused gesture map (> 0).
+    #[serde(default = "one")]
+    pub weight: f64,
+    /// How the variance is chosen.
+    #[serde(default)]
+    pub variance_mode: VarianceMode,
+    /// Angular noise of the source (1 sigma), radians; used by [`VarianceMode::Derived`].
+    #[serde(default)]
+    pub angular_sigma_rad: f64,
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+/// Shape of an object's footprint in the object map.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ObjectMapConfig {
+    /// Peak value of an object's bump.
+    pub amplitude: f64,
+    /// Extra width added in quadrature to each footprint radius, in cells (0.5: a small object between cell
+    /// centres is not lost to sampling).
+    pub blur_cells: f64,
+}
+
+impl Default for ObjectMapConfig {
+    fn default() -> Self {
+        Self { amplitude: 1.0, blur_cells: 0.5 }
+    }
+}
+
+/// Selection and recognition.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct RecognitionConfig {
+    /// Consecutive ticks the same object must be selected to be recognised (or switched to).
+    pub n_consecutive: u32,
+    /// The peak selects the nearest object whose centre lies within this distance, metres.
+    pub association_radius_m: f64,
+    /// Temperature of the softmax over the field (Eq. 7) used for confidence and ambiguity, activation units.
+    pub softmax_temperature: f64,
+}
+
+impl Default for RecognitionConfig {
+    fn default() -> Self {
+        Self { n_consecutive: 3, association_radius_m: 0.1, softmax_temperature: 0.1 }
+    }
+}
+
+/// Everything the recogniser needs; `Default` is the paper preset.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct RecognizerConfig {
+    /// Tick length, seconds (the paper: 0.1).
+    pub dt_secs: f64,
+    /// A cue older than this stops stimulating, seconds.
+    pub cue_timeout_secs: f64,
+    /// Hit points up to this far outside the table are kept (their Gaussian still reaches it), metres.
+    pub off_table_margin_m: f64,
+    /// At most this many people are tracked at once (each has a field of its own).
+    pub max_persons: usize,
+    /// A person with no active cue for this long is forgotten and frees a slot, seconds.
+    pub person_forget_secs: f64,
+    /// The table area.
+    pub table: TableConfig,
+    /// Field dynamics (Table I).
+    pub field: FieldParams,
+    /// Lateral interaction kernel.
+    pub kernel: KernelSpec,
+    /// Kernel cut-off relative to its largest tap.
+    pub kernel_cutoff: f64,
+    /// Field border.
+    pub border: Border,
+    /// Convolution engine.
+    pub engine: Engine,
+    /// Cue sources; the paper preset has `gaze` (index 0) and `pointing` (index 1).
+    pub modalities: Vec<ModalityConfig>,
+    /// Object map.
+    pub objects: ObjectMapConfig,
+    /// Selection and recognition.
+    pub recognition: RecognitionConfig,
+    /// Maps rays given in the camera frame into the table frame.
+    pub table_from_camera: RigidTransform,
+}
+
+impl Default for RecognizerConfig {
+    fn default() -> Self {
+        Self::paper()
+    }
+}
+
+/// Index of the gaze modality in the paper preset.
+pub const GAZE: usize = 0;
+/// Index of the pointing modality in the paper preset.
+pub const POINTING: usize = 1;
+
+impl RecognizerConfig {
+    /// The paper preset: Table I, with the choices the paper leaves open as stated in docs/MODEL.md.
+    pub fn paper() -> Self {
+        Self {
+            dt_secs: 0.1,
+            cue_timeout_secs: 1.0,
+            off_table_margin_m: 0.25,
+            max_persons: 8,
+            person_forget_secs: 30.0,
+            table: TableConfig::default(),
+            field: FieldParams::paper(),
+            kernel: KernelSpec::paper(),
+            kernel_cutoff: DEFAULT_CUTOFF,
+            border: Border::Zero,
+            engine: Engine::Auto,
+            modalities: vec![
+                ModalityConfig {
+                    name: "gaze".into(),
+                    variance_m2: 0.03,
+                    weight: 1.0,
+                    variance_mode: VarianceMode::Fixed,
+                    angular_sigma_rad: 0.14,
+                },
+                ModalityConfig {
+                    name: "pointing".into(),
+                    variance_m2: 0.06,
+                    weight: 1.0,
+                    variance_mode: VarianceMode::Fixed,
+                    angular_sigma_rad: 0.26,
+                },
+            ],
+            objects: ObjectMapConfig::default(),
+            recognition: RecognitionConfig::default(),
+            table_from_camera: RigidTransform::default(),
+        }
+    }
+
+    /// Parses a TOML document's `[recognizer]` table (other top-level tables, such as `[daemon]`, are left to
+    /// their owners; a missing `[recognizer]` means the paper preset) and validates it.
+    ///
+    /// # Errors
+    /// [`ConfigError::Parse`] naming the unknown key or wrong type, [`ConfigError::Invalid`] naming the key and rule.
+    pub fn from_toml_str(text: &str) -> Result<Self, ConfigError> {
+        let mut doc: toml::Table = toml::from_str(text).map_err(|e| ConfigError::Parse(e.to_string()))?;
+        let config = match doc.remove("recognizer") {
+            None => Self::paper(),
+            Some(value) => Self::deserialize(value).map_err(|e| ConfigError::Parse(format!("in [recognizer]: {e}")))?,
+        };
+        config.validate()?;
+        Ok(config)
+    }
+
+    /// The config as a TOML document with a `[recognizer]` table.
+    pub fn to_toml_string(&self) -> String {
+        #[derive(Serialize)]
+        struct Doc<'a> {
+            recognizer: &'a RecognizerConfig,
+        }
+        toml::to_string_pretty(&Doc { recognizer: self }).unwrap_or_else(|e| format!("# cannot render: {e}"))
+    }
+
+    /// Checks every rule; the error names the first key that breaks one.
+    ///
+    /// # Errors
+    /// [`ConfigError::Invalid`] with the dotted key and the reason.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        let bad = |key: &str, reason: String| Err(ConfigError::Invalid { key: format!("recognizer.{key}"), reason });
+        let positive = |key: &str, v: f64, unit: &str| {
+            if v.is_finite() && v > 0.0 { Ok(()) } else { bad(key, format!("must be finite and > 0{unit}, got {v}")) }
+        };
+        positive("dt_secs", self.dt_secs, " s")?;
+        positive("cue_timeout_secs", self.cue_timeout_secs, " s")?;
+        positive("person_forget_secs", self.person_forget_secs, " s")?;
+        if !(self.off_table_margin_m.is_finite() && self.off_table_margin_m >= 0.0) {
+            return bad("off_table_margin_m", format!("must be finite and >= 0 m, got {}", self.off_table_margin_m));
+        }
+        if self.max_persons == 0 || self.max_persons > 1024 {
+            return bad("max_persons", format!("must be in 1..=1024, got {}", self.max_persons));
+        }
+        self.grid().map_err(|e| ConfigError::Invalid { key: "recognizer.table".into(), reason: e.to_string() })?;
+        self.field.validate().map_err(|e| match e {
+            dnf_core::DnfError::InvalidParameter { name, rule, value } => ConfigError::Invalid {
+                key: format!("recognizer.field.{name}"),
+                reason: format!("must be {rule}, got {value}"),
+            },
+            other => ConfigError::Invalid { key: "recognizer.field".into(), reason: other.to_string() },
+        })?;
+        self.kernel
+            .build(self.table.cell_size_m, self.kernel_cutoff)
+            .map_err(|e| ConfigError::Invalid { key: "recognizer.kernel".into(), reason: e.to_string() })?;
+        if self.modalities.is_empty() || self.modalities.len() > 255 {
+            return bad("modalities", format!("must list 1 to 255 cue sources, got {}", self.modalities.len()));
+        }
+        for (i, m) in self.modalities.iter().enumerate() {
+            let key = |k: &str| format!("modalities[{i}].{k}");
+            if m.name.is_empty() || self.modalities[..i].iter().any(|o| o.name == m.name) {
+                return bad(&key("name"), format!("must be non-empty and unique, got {:?}", m.name));
+            }
+            positive(&key("variance_m2"), m.variance_m2, " m^2")?;
+            positive(&key("weight"), m.weight, "")?;
+            if !(m.angular_sigma_rad.is_finite() && m.angular_sigma_rad >= 0.0) {
+                return bad(
+                    &key("angular_sigma_rad"),
+                    format!("must be finite and >= 0 rad, got {}", m.angular_sigma_rad),
+                );
+            }
+            if m.variance_mode == VarianceMode::Derived && m.angular_sigma_rad == 0.0 {
+                return bad(
+                    &key("angular_sigma_rad"),
+                    "must be > 0 rad when variance_mode = \"derived\", got 0".into(),
+                );
+            }
+        }
+        positive("objects.amplitude", self.objects.amplitude, "")?;
+        if !(self.objects.blur_cells.is_finite() && self.objects.blur_cells >= 0.0) {
+            return bad(
+                "objects.blur_cells",
+                format!("must be finite and >= 0 cells, got {}", self.objects.blur_cells),
+            );
+        }
+        if self.recognition.n_consecutive == 0 {
+            return bad("recognition.n_consecutive", "must be >= 1, got 0".into());
+        }
+        positive("recognition.association_radius_m", self.recognition.association_radius_m, " m")?;
+        positive("recognition.softmax_temperature", self.recognition.softmax_temperature, "")?;
+        for (k, v) in
+            self.table_from_camera.translation_m.iter().chain(&self.table_from_camera.rotation_rpy_rad).enumerate()
+        {
+            if !v.is_finite() {
+                return bad("table_from_camera", format!("component {k} must be finite, got {v}"));
+            }
+        }
+        Ok(())
+    }
+
+    /// The field's grid.
+    ///
+    /// # Errors
+    /// The grid error when the table is not a whole number of cells.
+    pub fn grid(&self) -> Result<Grid, dnf_core::DnfError> {
+        Grid::covering(self.table.width_m, self.table.depth_m, self.table.cell_size_m)
+    }
+
+    /// Index of the modality called `name`.
+    pub fn modality_index(&self, name: &str) -> Option<usize> {
+        self.modalities.iter().position(|m| m.name == name)
+    }
+}

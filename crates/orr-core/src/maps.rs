@@ -1,0 +1,79 @@
+//! The saliency maps of Eq. 5 and 6: gesture maps per modality, the object map, and their product.
+
+use dnf_core::Grid;
+
+use crate::{Object, ObjectMapConfig};
+
+/// Adds `weight * exp(-d^2 / (2 variance))` around `(x_m, y_m)` to `into`, as the outer product of a row and a
+/// column factor (rows + cols exponentials instead of rows x cols).
+pub(crate) fn add_gaussian(
+    grid: &Grid,
+    (x_m, y_m): (f64, f64),
+    variance_m2: f64,
+    weight: f32,
+    (gx, gy): (&mut [f32], &mut [f32]),
+    into: &mut [f32],
+) {
+    let inv = -1.0 / (2.0 * variance_m2);
+    for (c, g) in gx.iter_mut().enumerate() {
+        let dx = grid.cell_centre_m(0, c).0 - x_m;
+        *g = (dx * dx * inv).exp() as f32;
+    }
+    for (r, g) in gy.iter_mut().enumerate() {
+        let dy = grid.cell_centre_m(r, 0).1 - y_m;
+        *g = (dy * dy * inv).exp() as f32 * weight;
+    }
+    for (row, &fy) in into.chunks_mut(grid.cols).zip(gy.iter()) {
+        for (v, &fx) in row.iter_mut().zip(gx.iter()) {
+            *v += fy * fx;
+        }
+    }
+}
+
+/// The object map: `max_k a_k exp(-d_k^2 / (2 s_k^2))` with `s_k^2 = radius_k^2 + (blur_cells * cell)^2`.
+///
+/// Each bump is scaled so that its largest value on the grid is `amplitude`, wherever its centre falls between
+/// cell centres: without that, an object on a cell boundary would be less salient than one on a cell centre. The
+/// maximum (not the sum) over objects keeps neighbours from adding up to more than one object's worth.
+pub(crate) fn object_map<'a>(
+    grid: &Grid,
+    objects: impl Iterator<Item = &'a Object>,
+    config: &ObjectMapConfig,
+    into: &mut [f32],
+) {
+    into.fill(0.0);
+    let blur = config.blur_cells * grid.cell_size_m;
+    for o in objects {
+        let inv = -1.0 / (2.0 * (o.radius_m * o.radius_m + blur * blur));
+        let bump = |r: usize, c: usize| {
+            let (x, y) = grid.cell_centre_m(r, c);
+            ((x - o.x_m).powi(2) + (y - o.y_m).powi(2)) * inv
+        };
+        // The bump's largest exponent on the grid is at the cell nearest to the centre.
+        let (r0, c0) = grid
+            .cell_at(o.x_m.clamp(0.0, grid.width_m() - 1e-9), o.y_m.clamp(0.0, grid.depth_m() - 1e-9))
+            .unwrap_or((0, 0));
+        let top = bump(r0, c0);
+        for r in 0..grid.rows {
+            for c in 0..grid.cols {
+                let v = (config.amplitude * (bump(r, c) - top).exp()) as f32;
+                let cell = &mut into[r * grid.cols + c];
+                *cell = cell.max(v);
+            }
+        }
+    }
+}
+
+/// Cells whose centres lie within `radius_m` of `(x_m, y_m)`.
+pub(crate) fn region(grid: &Grid, (x_m, y_m): (f64, f64), radius_m: f64) -> Vec<usize> {
+    let mut cells = Vec::new();
+    for r in 0..grid.rows {
+        for c in 0..grid.cols {
+            let (x, y) = grid.cell_centre_m(r, c);
+            if (x - x_m).powi(2) + (y - y_m).powi(2) <= radius_m * radius_m {
+                cells.push(r * grid.cols + c);
+            }
+        }
+    }
+    cells
+}

@@ -1,0 +1,598 @@
+//! The recogniser: cues and objects in, one field per person, a referent per person per tick out.
+
+use std::collections::BTreeMap;
+
+use dnf_core::{Field, Grid, Kernel, softmax};
+use nalgebra::Isometry3;
+
+use crate::geometry::derived_variance_m2;
+use crate::maps::{add_gaussian, object_map, region};
+use crate::{ConfigError, CueError, ObjectError, Ray, RecognizerConfig, TimeError, VarianceMode};
+
+/// An object on the table.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Object {
+    /// Caller's id (unique).
+    pub id: u32,
+    /// Centre x, metres (table frame).
+    pub x_m: f64,
+    /// Centre y, metres (table frame).
+    pub y_m: f64,
+    /// Footprint radius, metres.
+    pub radius_m: f64,
+    /// Human-readable label.
+    pub label: String,
+}
+
+impl Object {
+    /// An object without a label.
+    pub fn new(id: u32, x_m: f64, y_m: f64, radius_m: f64) -> Self {
+        Self { id, x_m, y_m, radius_m, label: String::new() }
+    }
+}
+
+/// Where a cue points: a hit point on the table, or a ray that is intersected with it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum CueGeometry {
+    /// A hit point on the table, metres (always the table frame).
+    Point {
+        /// x, metres.
+        x_m: f64,
+        /// y, metres.
+        y_m: f64,
+    },
+    /// A 3-D ray in the cue's frame.
+    Ray(Ray),
+}
+
+/// The frame a ray is given in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Frame {
+    /// The table frame.
+    #[default]
+    Table,
+    /// The camera frame, mapped by the configured `table_from_camera`.
+    Camera,
+}
+
+/// One observation of one modality of one person.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Cue {
+    /// When it was observed, nanoseconds (same clock as the recogniser's time).
+    pub stamp_ns: i64,
+    /// Who made it.
+    pub person_id: u32,
+    /// Index into the configured modalities.
+    pub modality: usize,
+    /// Hit point or ray.
+    pub geometry: CueGeometry,
+    /// Frame of a ray.
+    pub frame: Frame,
+    /// Overrides the modality's variance, square metres.
+    pub variance_m2: Option<f64>,
+    /// Scales the modality's weight, in [0, 1].
+    pub confidence: Option<f32>,
+}
+
+impl Cue {
+    /// A hit point `(x_m, y_m)` on the table, person 0, stamped 0 (set the stamp with [`Cue::at`]).
+    pub fn point(modality: usize, x_m: f64, y_m: f64) -> Self {
+        Self::new(modality, CueGeometry::Point { x_m, y_m })
+    }
+
+    /// A ray in the table frame.
+    pub fn ray(modality: usize, ray: Ray) -> Self {
+        Self::new(modality, CueGeometry::Ray(ray))
+    }
+
+    fn new(modality: usize, geometry: CueGeometry) -> Self {
+        Self { stamp_ns: 0, person_id: 0, modality, geometry, frame: Frame::Table, variance_m2: None, confidence: None }
+    }
+
+    /// With this stamp, nanoseconds.
+    pub fn at(mut self, stamp_ns: i64) -> Self {
+        self.stamp_ns = stamp_ns;
+        self
+    }
+
+    /// From this person.
+    pub fn by(mut self, person_id: u32) -> Self {
+        self.person_id = person_id;
+        self
+    }
+
+    /// With a variance override, square metres.
+    pub fn with_variance(mut self, variance_m2: f64) -> Self {
+        self.variance_m2 = Some(variance_m2);
+        self
+    }
+
+    /// With a confidence in [0, 1].
+    pub fn with_confidence(mut self, confidence: f32) -> Self {
+        self.confidence = Some(confidence);
+        self
+    }
+
+    /// A ray given in the camera frame.
+    pub fn in_camera_frame(mut self) -> Self {
+        self.frame = Frame::Camera;
+        self
+    }
+}
+
+/// Where a person's reference stands.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum State {
+    /// No active cue.
+    Idle,
+    /// Cues, but no object recognised yet.
+    Tracking,
+    /// An object is recognised.
+    Recognized,
+}
+
+impl State {
+    /// `"idle"`, `"tracking"` or `"recognized"`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            State::Idle => "idle",
+            State::Tracking => "tracking",
+            State::Recognized => "recognized",
+        }
+    }
+}
+
+/// The recogniser's report for one person at one tick.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Referent {
+    /// Recogniser time of the tick, nanoseconds.
+    pub stamp_ns: i64,
+    /// Tick counter.
+    pub tick: u64,
+    /// The person.
+    pub person_id: u32,
+    /// State.
+    pub state: State,
+    /// The recognised object (in state `Recognized`).
+    pub object_id: Option<u32>,
+    /// The object the field's peak selects this tick, if any.
+    pub candidate_id: Option<u32>,
+    /// Consecutive ticks the candidate has been selected.
+    pub streak: u32,
+    /// Softmax mass (Eq. 7) of the field around the candidate, in [0, 1]; 0 without a candidate.
+    pub confidence: f32,
+    /// Runner-up object's softmax mass over the candidate's, in [0, 1]: 1 = "this one or that one?".
+    pub ambiguity: f32,
+    /// The runner-up object, if any.
+    pub runner_up_id: Option<u32>,
+    /// The most active unit's centre x, metres.
+    pub peak_x_m: f64,
+    /// The most active unit's centre y, metres.
+    pub peak_y_m: f64,
+    /// Activation of the most active unit.
+    pub peak_u: f32,
+}
+
+#[derive(Debug, Clone, Copy)]
+struct ActiveCue {
+    stamp_ns: i64,
+    x_m: f64,
+    y_m: f64,
+    variance_m2: f64,
+    weight: f32,
+}
+
+#[derive(Debug)]
+struct Person {
+    field: Field,
+    cues: Vec<Option<ActiveCue>>,
+    stimulus: Vec<f32>,
+    candidate: Option<u32>,
+    streak: u32,
+    recognized: Option<u32>,
+    last_active_ns: i64,
+}
+
+#[derive(Debug)]
+struct Placed {
+    object: Object,
+    region: Vec<usize>,
+}
+
+/// Object reference recognition on a dynamic neural field (the paper's five components).
+///
+/// Time is the caller's: [`Recognizer::step`] advances it by `dt_secs`, [`Recognizer::step_at`] sets it.
+/// The same calls give the same referents, bit for bit.
+#[derive(Debug)]
+pub struct Recognizer {
+    config: RecognizerConfig,
+    grid: Grid,
+    kernel: Kernel,
+    table_from_camera: Isometry3<f64>,
+    objects: BTreeMap<u32, Placed>,
+    object_map: Vec<f32>,
+    persons: BTreeMap<u32, Person>,
+    now_ns: i64,
+    tick: u64,
+    referents: Vec<Referent>,
+    gesture: Vec<f32>,
+    probabilities: Vec<f32>,
+    gx: Vec<f32>,
+    gy: Vec<f32>,
+}
+
+impl Recognizer {
+    /// A recogniser at time 0 with no objects and no persons.
+    ///
+    /// # Errors
+    /// [`ConfigError`] if the config breaks a rule.
+    pub fn new(config: RecognizerConfig) -> Result<Self, ConfigError> {
+        config.validate()?;
+        let grid = config
+            .grid()
+            .map_err(|e| ConfigError::Invalid { key: "recognizer.table".into(), reason: e.to_string() })?;
+        let kernel = config
+            .kernel
+            .build(grid.cell_size_m, config.kernel_cutoff)
+            .map_err(|e| ConfigError::Invalid { key: "recognizer.kernel".into(), reason: e.to_string() })?;
+        let n = grid.cells();
+        Ok(Self {
+            table_from_camera: config.table_from_camera.isometry(),
+            config,
+            grid,
+            kernel,
+            objects: BTreeMap::new(),
+            object_map: vec![0.0; n],
+            persons: BTreeMap::new(),
+            now_ns: 0,
+            tick: 0,
+            referents: Vec::new(),
+            gesture: vec![0.0; n],
+            probabilities: vec![0.0; n],
+            gx: vec![0.0; grid.cols],
+            gy: vec![0.0; grid.rows],
+        })
+    }
+
+    /// The config in force.
+    pub fn config(&self) -> &RecognizerConfig {
+        &self.config
+    }
+
+    /// The field's grid.
+    pub fn grid(&self) -> &Grid {
+        &self.grid
+    }
+
+    /// Current time, nanoseconds.
+    pub fn now_ns(&self) -> i64 {
+        self.now_ns
+    }
+
+    /// Ticks so far.
+    pub fn tick(&self) -> u64 {
+        self.tick
+    }
+
+    /// Replaces the object list.
+    ///
+    /// # Errors
+    /// [`ObjectError`] for the first bad object; the old list stays in place then.
+    pub fn set_objects(&mut self, objects: &[Object]) -> Result<(), ObjectError> {
+        let mut placed = BTreeMap::new();
+        for o in objects {
+            self.check_object(o)?;
+            if placed.insert(o.id, self.place(o.clone())).is_some() {
+                return Err(ObjectError::DuplicateId { id: o.id });
+            }
+        }
+        self.objects = placed;
+        self.refresh_object_map();
+        Ok(())
+    }
+
+    /// Adds an object or moves the one with the same id.
+    ///
+    /// # Errors
+    /// [`ObjectError`] for a bad object; nothing changes then.
+    pub fn upsert_object(&mut self, object: Object) -> Result<(), ObjectError> {
+        self.check_object(&object)?;
+        let placed = self.place(object);
+        self.objects.insert(placed.object.id, placed);
+        self.refresh_object_map();
+        Ok(())
+    }
+
+    /// Removes the object with this id; `false` if there was none.
+    pub fn remove_object(&mut self, id: u32) -> bool {
+        let removed = self.objects.remove(&id).is_some();
+        if removed {
+            self.refresh_object_map();
+        }
+        removed
+    }
+
+    /// The objects, by id.
+    pub fn objects(&self) -> impl Iterator<Item = &Object> {
+        self.objects.values().map(|p| &p.object)
+    }
+
+    /// The object map (Eq. 6's `S_env`), row-major.
+    pub fn object_map(&self) -> &[f32] {
+        &self.object_map
+    }
+
+    fn check_object(&self, o: &Object) -> Result<(), ObjectError> {
+        for (field, value) in [("x_m", o.x_m), ("y_m", o.y_m), ("radius_m", o.radius_m)] {
+            if !value.is_finite() {
+                return Err(ObjectError::NonFinite { id: o.id, field, value });
+            }
+        }
+        if o.radius_m <= 0.0 {
+            return Err(ObjectError::NegativeRadius { id: o.id, radius_m: o.radius_m });
+        }
+        let (w, d) = (self.grid.width_m(), self.grid.depth_m());
+        if !(0.0..=w).contains(&o.x_m) || !(0.0..=d).contains(&o.y_m) {
+            return Err(ObjectError::OffTable { id: o.id, x_m: o.x_m, y_m: o.y_m, width_m: w, depth_m: d });
+        }
+        Ok(())
+    }
+
+    fn place(&self, object: Object) -> Placed {
+        let centre = (object.x_m, object.y_m);
+        let mut cells = region(&self.grid, centre, self.config.recognition.association_radius_m);
+        if cells.is_empty()
+            && let Some((r, c)) = self
+                .grid
+                .cell_at(object.x_m.min(self.grid.width_m() - 1e-9), object.y_m.min(self.grid.depth_m() - 1e-9))
+        {
+            cells.push(r * self.grid.cols + c);
+        }
+        Placed { object, region: cells }
+    }
+
+    fn refresh_object_map(&mut self) {
+        object_map(&self.grid, self.objects.values().map(|p| &p.object), &self.config.objects, &mut self.object_map);
+    }
+
+    /// Takes in one cue. It stimulates until it is replaced by a newer cue of the same person and modality or
+    /// is older than `cue_timeout_secs`.
+    ///
+    /// # Errors
+    /// [`CueError`] naming what is wrong; the state is untouched then.
+    pub fn observe(&mut self, cue: Cue) -> Result<(), CueError> {
+        let count = self.config.modalities.len();
+        let modality =
+            self.config.modalities.get(cue.modality).ok_or(CueError::UnknownModality { index: cue.modality, count })?;
+        if let Some(v) = cue.variance_m2
+            && !(v.is_finite() && v > 0.0)
+        {
+            return Err(CueError::InvalidVariance { value: v });
+        }
+        let confidence = cue.confidence.unwrap_or(1.0);
+        if !(0.0..=1.0).contains(&confidence) {
+            return Err(CueError::InvalidConfidence { value: confidence });
+        }
+        let (x_m, y_m, derived) = match cue.geometry {
+            CueGeometry::Point { x_m, y_m } => {
+                for (field, value) in [("x_m", x_m), ("y_m", y_m)] {
+                    if !value.is_finite() {
+                        return Err(CueError::NonFinite { field, value });
+                    }
+                }
+                (x_m, y_m, None)
+            }
+            CueGeometry::Ray(ray) => {
+                // Re-validate: a Ray built by hand may hold anything.
+                let ray = Ray::new(ray.origin.into(), ray.direction.into())?;
+                let ray = match cue.frame {
+                    Frame::Table => ray,
+                    Frame::Camera => ray.transformed(&self.table_from_camera),
+                };
+                let hit = ray.hit_table()?;
+                let derived = (modality.variance_mode == VarianceMode::Derived)
+                    .then(|| derived_variance_m2(modality.angular_sigma_rad, &hit).max(modality.variance_m2));
+                (hit.x_m, hit.y_m, derived)
+            }
+        };
+        let margin = self.config.off_table_margin_m;
+        let (w, d) = (self.grid.width_m(), self.grid.depth_m());
+        if x_m < -margin || y_m < -margin || x_m > w + margin || y_m > d + margin {
+            return Err(CueError::OffTable { x_m, y_m, margin_m: margin, width_m: w, depth_m: d });
+        }
+        let variance_m2 = cue.variance_m2.or(derived).unwrap_or(modality.variance_m2);
+        let weight = (modality.weight * f64::from(confidence)) as f32;
+        let active = ActiveCue { stamp_ns: cue.stamp_ns, x_m, y_m, variance_m2, weight };
+        if let Some(p) = self.persons.get(&cue.person_id) {
+            if let Some(latest) = p.cues[cue.modality].filter(|c| c.stamp_ns > cue.stamp_ns) {
+                return Err(CueError::StampBackwards { stamp_ns: cue.stamp_ns, latest_ns: latest.stamp_ns });
+            }
+        } else {
+            if self.persons.len() >= self.config.max_persons {
+                return Err(CueError::TooManyPersons { person_id: cue.person_id, max: self.config.max_persons });
+            }
+            let field = Field::new(self.grid, self.config.field, &self.kernel, self.config.border, self.config.engine)
+                .map_err(|_| CueError::TooManyPersons { person_id: cue.person_id, max: 0 })?;
+            self.persons.insert(
+                cue.person_id,
+                Person {
+                    field,
+                    cues: vec![None; count],
+                    stimulus: vec![0.0; self.grid.cells()],
+                    candidate: None,
+                    streak: 0,
+                    recognized: None,
+                    last_active_ns: cue.stamp_ns,
+                },
+            );
+        }
+        if let Some(p) = self.persons.get_mut(&cue.person_id) {
+            p.cues[cue.modality] = Some(active);
+        }
+        Ok(())
+    }
+
+    /// Advances one tick of `dt_secs` and returns one referent per tracked person, by person id.
+    pub fn step(&mut self) -> &[Referent] {
+        let next = self.now_ns.saturating_add((self.config.dt_secs * 1e9).round() as i64);
+        self.advance(next);
+        &self.referents
+    }
+
+    /// Runs one tick at time `now_ns` (the field still advances by `dt_secs`: the caller runs at that rate).
+    ///
+    /// # Errors
+    /// [`TimeError`] if `now_ns` is before the current time; nothing changes then.
+    pub fn step_at(&mut self, now_ns: i64) -> Result<&[Referent], TimeError> {
+        if now_ns < self.now_ns {
+            return Err(TimeError { requested_ns: now_ns, now_ns: self.now_ns });
+        }
+        self.advance(now_ns);
+        Ok(&self.referents)
+    }
+
+    /// The referents of the last tick, by person id.
+    pub fn referents(&self) -> &[Referent] {
+        &self.referents
+    }
+
+    /// The field of a person, if tracked.
+    pub fn field(&self, person_id: u32) -> Option<&Field> {
+        self.persons.get(&person_id).map(|p| &p.field)
+    }
+
+    /// The attention map (Eq. 6) a person's field got at the last tick, if tracked.
+    pub fn attention(&self, person_id: u32) -> Option<&[f32]> {
+        self.persons.get(&person_id).map(|p| p.stimulus.as_slice())
+    }
+
+    /// Ids of the tracked persons, ascending.
+    pub fn persons(&self) -> impl Iterator<Item = u32> + '_ {
+        self.persons.keys().copied()
+    }
+
+    /// Back to time 0 with no persons; the objects stay.
+    pub fn reset(&mut self) {
+        self.persons.clear();
+        self.referents.clear();
+        self.now_ns = 0;
+        self.tick = 0;
+    }
+
+    fn advance(&mut self, now_ns: i64) {
+        self.now_ns = now_ns;
+        self.tick += 1;
+        self.referents.clear();
+        let timeout_ns = (self.config.cue_timeout_secs * 1e9).round() as i64;
+        let forget_ns = (self.config.person_forget_secs * 1e9).round() as i64;
+        let theta = self.config.field.theta as f32;
+        let temperature = self.config.recognition.softmax_temperature as f32;
+        let mut forgotten = Vec::new();
+        for (&person_id, p) in &mut self.persons {
+            // Gesture map (Eq. 5): weighted mean of the active modalities' Gaussians.
+            self.gesture.fill(0.0);
+            let mut total_weight = 0.0_f32;
+            for slot in &mut p.cues {
+                if slot.is_some_and(|c| now_ns.saturating_sub(c.stamp_ns) > timeout_ns) {
+                    *slot = None;
+                }
+                if let Some(c) = slot {
+                    add_gaussian(
+                        &self.grid,
+                        (c.x_m, c.y_m),
+                        c.variance_m2,
+                        c.weight,
+                        (&mut self.gx, &mut self.gy),
+                        &mut self.gesture,
+                    );
+                    total_weight += c.weight;
+                }
+            }
+            let active = total_weight > 0.0;
+            // Attention map (Eq. 6): gesture map times object map; zero without cues (no division by zero).
+            let norm = if active { 1.0 / total_weight } else { 0.0 };
+            for ((s, &g), &o) in p.stimulus.iter_mut().zip(&self.gesture).zip(&self.object_map) {
+                *s = g * norm * o;
+            }
+            // A stimulus of the field's own size built from finite numbers cannot be refused.
+            let _ = p.field.step(&p.stimulus, self.config.dt_secs);
+            let peak = p.field.peak();
+            if active {
+                p.last_active_ns = now_ns;
+            } else if now_ns.saturating_sub(p.last_active_ns) > forget_ns {
+                forgotten.push(person_id);
+            }
+            // Selection (Eq. 7): the most active unit names the nearest object within the association radius.
+            let candidate = if active && peak.u >= theta {
+                nearest(&self.objects, (peak.x_m, peak.y_m), self.config.recognition.association_radius_m)
+            } else {
+                None
+            };
+            p.streak = match candidate {
+                None => 0,
+                Some(id) if p.candidate == Some(id) => p.streak.saturating_add(1),
+                Some(_) => 1,
+            };
+            p.candidate = candidate;
+            if !active {
+                p.recognized = None;
+            } else if p.streak >= self.config.recognition.n_consecutive {
+                p.recognized = candidate;
+            }
+            // Confidence and ambiguity from the softmax mass around each object.
+            let (mut confidence, mut ambiguity, mut runner_up_id) = (0.0, 0.0, None);
+            if let Some(cid) = candidate {
+                softmax(p.field.u(), temperature, &mut self.probabilities);
+                let mass = |pl: &Placed| pl.region.iter().map(|&i| self.probabilities[i]).sum::<f32>();
+                confidence = self.objects.get(&cid).map(&mass).unwrap_or(0.0);
+                let mut best: Option<(u32, f32)> = None;
+                for (id, pl) in self.objects.iter().filter(|(id, _)| **id != cid) {
+                    let m = mass(pl);
+                    if best.is_none_or(|(_, b)| m > b) {
+                        best = Some((*id, m));
+                    }
+                }
+                if let Some((id, m)) = best {
+                    runner_up_id = Some(id);
+                    ambiguity = if confidence > 0.0 { (m / confidence).min(1.0) } else { 1.0 };
+                }
+            }
+            let state = if !active {
+                State::Idle
+            } else if p.recognized.is_some() {
+                State::Recognized
+            } else {
+                State::Tracking
+            };
+            self.referents.push(Referent {
+                stamp_ns: now_ns,
+                tick: self.tick,
+                person_id,
+                state,
+                object_id: p.recognized,
+                candidate_id: candidate,
+                streak: p.streak,
+                confidence: confidence.min(1.0),
+                ambiguity,
+                runner_up_id,
+                peak_x_m: peak.x_m,
+                peak_y_m: peak.y_m,
+                peak_u: peak.u,
+            });
+        }
+        for id in forgotten {
+            self.persons.remove(&id);
+        }
+    }
+}
+
+fn nearest(objects: &BTreeMap<u32, Placed>, (x, y): (f64, f64), radius_m: f64) -> Option<u32> {
+    let mut best: Option<(u32, f64)> = None;
+    for (&id, pl) in objects {
+        let d2 = (pl.object.x_m - x).powi(2) + (pl.object.y_m - y).powi(2);
+        if d2 <= radius_m * radius_m && best.is_none_or(|(_, b)| d2 < b) {
+            best = Some((id, d2));
+        }
+    }
+    best.map(|(id, _)| id)
+}

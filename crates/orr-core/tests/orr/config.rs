@@ -1,0 +1,44 @@
+//! The paper preset, TOML round trips, and errors that name the key.
+
+use orr_core::{ConfigError, RecognizerConfig};
+
+fn shipped() -> String {
+    std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../configs/paper.toml")).unwrap()
+}
+
+#[test]
+fn the_paper_preset_holds_table_one() {
+    let c = RecognizerConfig::paper();
+    let f = c.field;
+    assert_eq!((f.tau_secs, f.h, f.c_mem, f.tau_mem_secs, f.beta, f.theta), (0.2, -0.05, 0.2, 2.0, 50.0, 0.5));
+    assert_eq!(c.dt_secs, 0.1);
+    assert_eq!(c.grid().unwrap().cells(), 800);
+    assert_eq!(c.modalities[orr_core::POINTING].variance_m2, 0.06);
+    assert_eq!(c.modalities[orr_core::GAZE].variance_m2, 0.03);
+    assert_eq!(c.kernel, dnf_core::KernelSpec::PaperEq2 { sigma: dnf_core::Length::Cells(0.7) });
+}
+
+#[test]
+fn toml_round_trips_and_the_shipped_preset_is_the_default() {
+    let c = RecognizerConfig::paper();
+    assert_eq!(RecognizerConfig::from_toml_str(&c.to_toml_string()).unwrap(), c);
+    assert_eq!(RecognizerConfig::from_toml_str("").unwrap(), c, "no [recognizer] table means the paper preset");
+    assert_eq!(RecognizerConfig::from_toml_str(&shipped()).unwrap(), c, "configs/paper.toml is the paper preset");
+}
+
+#[test]
+fn bad_configs_name_the_key_and_the_reason() {
+    let err = RecognizerConfig::from_toml_str("[recognizer.field]\ntau_secs = -1.0\n").unwrap_err();
+    assert_eq!(err.to_string(), "recognizer.field.tau_secs must be finite and > 0 s, got -1");
+    let err = RecognizerConfig::from_toml_str("[recognizer]\ndt_secs = 0.0\n").unwrap_err();
+    assert_eq!(err.to_string(), "recognizer.dt_secs must be finite and > 0 s, got 0");
+    let err = RecognizerConfig::from_toml_str("[recognizer]\nbogus = 1\n").unwrap_err();
+    assert!(matches!(&err, ConfigError::Parse(m) if m.contains("bogus")), "{err}");
+    let err = RecognizerConfig::from_toml_str("[recognizer.table]\ncell_size_m = 0.03\n").unwrap_err();
+    assert!(err.to_string().starts_with("recognizer.table width_m = 2 m is not a whole number"), "{err}");
+    let err = RecognizerConfig::from_toml_str("[recognizer.recognition]\nn_consecutive = 0\n").unwrap_err();
+    assert_eq!(err.to_string(), "recognizer.recognition.n_consecutive must be >= 1, got 0");
+    let two_gazes = "[[recognizer.modalities]]\nname = \"gaze\"\nvariance_m2 = 0.03\n\n[[recognizer.modalities]]\nname = \"gaze\"\nvariance_m2 = 0.06\n";
+    let err = RecognizerConfig::from_toml_str(two_gazes).unwrap_err();
+    assert_eq!(err.to_string(), "recognizer.modalities[1].name must be non-empty and unique, got \"gaze\"");
+}

@@ -1,0 +1,244 @@
+//! Scenario tests on the recogniser with the paper preset: the behaviour the paper claims, tick by tick.
+
+use orr_core::{
+    Cue, CueError, GAZE, Object, POINTING, Ray, Recognizer, RecognizerConfig, Referent, State, gaze_ray_from_head_pose,
+};
+
+/// The four objects of the paper's Fig. 5 in a row at y = 0.45 m (as orr-sim lays them out).
+fn objects(low_sparsity: bool) -> Vec<Object> {
+    let xs = if low_sparsity { [0.650, 0.766, 1.198, 1.3355] } else { [0.650, 0.866, 1.098, 1.3355] };
+    let radii = [0.0285, 0.0375, 0.0445, 0.043];
+    (0..4).map(|i| Object::new(i as u32 + 1, xs[i], 0.45, radii[i])).collect()
+}
+
+fn recognizer(low_sparsity: bool) -> Recognizer {
+    let mut rec = Recognizer::new(RecognizerConfig::paper()).unwrap();
+    rec.set_objects(&objects(low_sparsity)).unwrap();
+    rec
+}
+
+fn centre(rec: &Recognizer, id: u32) -> (f64, f64) {
+    let o = rec.objects().find(|o| o.id == id).unwrap();
+    (o.x_m, o.y_m)
+}
+
+/// One tick: the given hit points (modality, x, y) are observed now, then the field steps.
+fn tick(rec: &mut Recognizer, cues: &[(usize, (f64, f64))]) -> Referent {
+    let now = rec.now_ns();
+    for &(m, (x, y)) in cues {
+        rec.observe(Cue::point(m, x, y).at(now)).unwrap();
+    }
+    rec.step()[0]
+}
+
+/// Ticks until the referent names `id` as recognised, at most `limit`.
+fn ticks_to_recognise(rec: &mut Recognizer, cues: &[(usize, (f64, f64))], id: u32, limit: usize) -> Option<usize> {
+    (1..=limit).find(|_| {
+        let r = tick(rec, cues);
+        r.state == State::Recognized && r.object_id == Some(id)
+    })
+}
+
+#[test]
+fn steady_pointing_is_recognised_within_five_ticks() {
+    let mut rec = recognizer(false);
+    let a = centre(&rec, 2);
+    let first = tick(&mut rec, &[(POINTING, a), (GAZE, a)]);
+    assert_eq!(first.state, State::Tracking, "one tick is not enough: {first:?}");
+    // Two ticks for the peak to cross threshold, then n = 3 consecutive selections.
+    let n = ticks_to_recognise(&mut rec, &[(POINTING, a), (GAZE, a)], 2, 10).unwrap() + 1;
+    assert!(n <= 5, "recognised after {n} ticks");
+    let r = tick(&mut rec, &[(POINTING, a), (GAZE, a)]);
+    assert!(r.confidence > 0.5 && r.streak >= 3, "{r:?}");
+    assert!((r.peak_x_m - a.0).abs() <= 0.05 && (r.peak_y_m - a.1).abs() <= 0.05);
+}
+
+#[test]
+fn turning_to_another_object_is_recognised_and_needs_n_selections() {
+    let mut rec = recognizer(false);
+    let (a, b) = (centre(&rec, 1), centre(&rec, 3));
+    ticks_to_recognise(&mut rec, &[(POINTING, a), (GAZE, a)], 1, 10).unwrap();
+    for _ in 0..30 {
+        tick(&mut rec, &[(POINTING, a), (GAZE, a)]);
+    }
+    // The person turns to B. For the first ticks A stays recognised while B's streak builds.
+    let r = tick(&mut rec, &[(POINTING, b), (GAZE, b)]);
+    assert_eq!((r.state, r.object_id), (State::Recognized, Some(1)), "one tick never switches: {r:?}");
+    let n = ticks_to_recognise(&mut rec, &[(POINTING, b), (GAZE, b)], 3, 30).unwrap();
+    assert!(n <= 10, "switched after {n} more ticks");
+}
+
+#[test]
+fn a_glance_of_0_3_s_at_another_object_does_not_flip_the_result() {
+    for low in [false, true] {
+        let mut rec = recognizer(low);
+        let (a, b) = (centre(&rec, 3), centre(&rec, 4));
+        ticks_to_recognise(&mut rec, &[(POINTING, a), (GAZE, a)], 3, 10).unwrap();
+        for _ in 0..10 {
+            tick(&mut rec, &[(POINTING, a), (GAZE, a)]);
+        }
+        for _ in 0..3 {
+            let r = tick(&mut rec, &[(POINTING, a), (GAZE, b)]);
+            assert_eq!(r.object_id, Some(3), "low sparsity {low}: glance flipped the result: {r:?}");
+        }
+        for _ in 0..10 {
+            let r = tick(&mut rec, &[(POINTING, a), (GAZE, a)]);
+            assert_eq!((r.state, r.object_id), (State::Recognized, Some(3)), "low sparsity {low}: {r:?}");
+        }
+    }
+}
+
+#[test]
+fn two_objects_5_cm_apart_are_told_apart_by_pointing() {
+    for (target, other) in [(1, 2), (2, 1), (3, 4), (4, 3)] {
+        let mut rec = recognizer(true);
+        let t = centre(&rec, target);
+        let first = (0..10)
+            .map(|_| tick(&mut rec, &[(POINTING, t), (GAZE, t)]))
+            .find(|r| r.state == State::Recognized)
+            .unwrap_or_else(|| panic!("object {target} not recognised next to {other}"));
+        assert_eq!(first.object_id, Some(target), "{first:?}");
+        assert_eq!(
+            first.runner_up_id,
+            Some(other),
+            "while they compete, the 5 cm neighbour is the runner-up: {first:?}"
+        );
+        for _ in 0..20 {
+            assert_eq!(tick(&mut rec, &[(POINTING, t), (GAZE, t)]).object_id, Some(target), "stays on {target}");
+        }
+    }
+}
+
+#[test]
+fn gaze_alone_works_at_15_cm_spacing() {
+    for target in 1..=4 {
+        let mut rec = recognizer(false);
+        let t = centre(&rec, target);
+        assert!(ticks_to_recognise(&mut rec, &[(GAZE, t)], target, 10).is_some(), "gaze at {target}");
+    }
+}
+
+#[test]
+fn gaze_from_a_head_pose_ray_is_recognised() {
+    let mut rec = recognizer(false);
+    let (x, y) = centre(&rec, 2);
+    // Head 0.85 m above the table edge, looking at object 2: build the pose, then use the ray in the table frame.
+    let head = [x - 0.1, -0.25, 0.85];
+    let d = [x - head[0], y - head[1], -head[2]];
+    let ray = Ray::new(head, d).unwrap();
+    let _ = gaze_ray_from_head_pose(head, 0.0, 0.0, 0.0).unwrap();
+    let found = (1..=10).any(|_| {
+        rec.observe(Cue::ray(GAZE, ray).at(rec.now_ns())).unwrap();
+        rec.step()[0].object_id == Some(2)
+    });
+    assert!(found);
+}
+
+#[test]
+fn no_cue_gives_idle_and_cues_time_out() {
+    let mut rec = recognizer(false);
+    assert!(rec.step().is_empty(), "nobody has been seen");
+    let a = centre(&rec, 1);
+    ticks_to_recognise(&mut rec, &[(POINTING, a)], 1, 10).unwrap();
+    // The last cue holds until the timeout (1 s), then the person is idle.
+    let states: Vec<State> = (0..15).map(|_| rec.step()[0].state).collect();
+    assert_eq!(states[..9], [State::Recognized; 9], "{states:?}");
+    assert_eq!(states[11..], [State::Idle; 4], "{states:?}");
+    let idle = rec.referents()[0];
+    assert_eq!((idle.object_id, idle.candidate_id, idle.confidence), (None, None, 0.0));
+}
+
+#[test]
+fn bad_cues_are_clear_errors_and_leave_the_state_intact() {
+    let mut config = RecognizerConfig::paper();
+    config.max_persons = 2;
+    let mut rec = Recognizer::new(config).unwrap();
+    rec.set_objects(&objects(false)).unwrap();
+    let a = centre(&rec, 1);
+    ticks_to_recognise(&mut rec, &[(POINTING, a)], 1, 10).unwrap();
+    rec.observe(Cue::point(POINTING, 1.0, 0.5).by(1)).unwrap();
+    let before: Vec<f32> = rec.field(0).unwrap().u().to_vec();
+    let now = rec.now_ns();
+    let bad = [
+        (Cue::point(POINTING, f64::NAN, 0.5), "x_m must be finite, got NaN"),
+        (Cue::point(7, 0.5, 0.5), "modality 7 is unknown: 2 modalities are configured (0..2)"),
+        (Cue::point(POINTING, 0.5, 0.5).by(9), "person 9 would exceed the bound of 2 tracked persons"),
+        (Cue::point(POINTING, 3.0, 0.5), "hit point (3.000, 0.500) m is more than 0.25 m off the 2 m x 1 m table"),
+        (Cue::point(POINTING, 0.5, 0.5).with_variance(-1.0), "variance override must be finite and > 0 m^2, got -1"),
+        (Cue::point(POINTING, 0.5, 0.5).with_confidence(2.0), "confidence must be in [0, 1], got 2"),
+    ];
+    let stale = Cue::point(POINTING, 0.5, 0.5).at(now - 10_000_000_000);
+    let latest = now - 100_000_000; // the last tick observed its cue, then stepped once
+    let message = format!(
+        "cue stamp {} ns is older than the current cue of this person and modality ({latest} ns)",
+        now - 10_000_000_000
+    );
+    assert_eq!(rec.observe(stale).unwrap_err().to_string(), message);
+    for (cue, message) in bad {
+        let err = rec.observe(cue.at(if cue.stamp_ns == 0 { now } else { cue.stamp_ns })).unwrap_err();
+        assert_eq!(err.to_string(), message);
+    }
+    let mut zero = Ray::new([0.0, 0.0, 1.0], [0.0, 0.0, -1.0]).unwrap();
+    zero.direction = nalgebra::Vector3::zeros();
+    assert!(matches!(rec.observe(Cue::ray(GAZE, zero).at(now)), Err(CueError::ZeroDirection { .. })));
+    let mut nan = zero;
+    nan.direction = nalgebra::Vector3::new(0.0, f64::NAN, -1.0);
+    assert!(matches!(rec.observe(Cue::ray(GAZE, nan).at(now)), Err(CueError::NonFinite { .. })));
+    assert_eq!(rec.field(0).unwrap().u(), before.as_slice());
+    assert_eq!(rec.persons().collect::<Vec<_>>(), vec![0, 1]);
+    let r = tick(&mut rec, &[(POINTING, a)]);
+    assert_eq!((r.state, r.object_id), (State::Recognized, Some(1)), "recognition undisturbed: {r:?}");
+}
+
+#[test]
+fn objects_are_added_moved_and_removed_by_id_and_bad_ones_refused() {
+    let mut rec = recognizer(false);
+    let err = rec.set_objects(&[Object::new(1, 0.5, 0.5, 0.04), Object::new(1, 0.7, 0.5, 0.04)]).unwrap_err();
+    assert_eq!(err.to_string(), "object id 1 appears more than once");
+    assert_eq!(rec.objects().count(), 4, "the old list stays");
+    assert_eq!(
+        rec.set_objects(&[Object::new(5, 0.5, 0.5, -0.01)]).unwrap_err().to_string(),
+        "object 5: radius must be > 0 m, got -0.01"
+    );
+    assert!(rec.set_objects(&[Object::new(5, 2.5, 0.5, 0.01)]).is_err());
+    rec.upsert_object(Object::new(1, 1.8, 0.8, 0.04)).unwrap();
+    assert!(rec.remove_object(2) && !rec.remove_object(2));
+    let ids: Vec<u32> = rec.objects().map(|o| o.id).collect();
+    assert_eq!(ids, vec![1, 3, 4]);
+    let moved = (1.8, 0.8);
+    assert!(ticks_to_recognise(&mut rec, &[(POINTING, moved)], 1, 10).is_some(), "the moved object is found");
+}
+
+#[test]
+fn several_people_get_fields_of_their_own() {
+    let mut rec = recognizer(false);
+    let (a, b) = (centre(&rec, 1), centre(&rec, 4));
+    let mut last = Vec::new();
+    for _ in 0..8 {
+        let now = rec.now_ns();
+        rec.observe(Cue::point(POINTING, a.0, a.1).at(now).by(3)).unwrap();
+        rec.observe(Cue::point(POINTING, b.0, b.1).at(now).by(7)).unwrap();
+        last = rec.step().to_vec();
+    }
+    let got: Vec<(u32, Option<u32>)> = last.iter().map(|r| (r.person_id, r.object_id)).collect();
+    assert_eq!(got, vec![(3, Some(1)), (7, Some(4))]);
+}
+
+#[test]
+fn the_same_cues_give_the_same_referents_bit_for_bit() {
+    let run = || {
+        let mut rec = recognizer(true);
+        let mut out = Vec::new();
+        for k in 0..60_u32 {
+            let now = rec.now_ns();
+            let x = 0.6 + 0.01 * f64::from(k % 17);
+            rec.observe(Cue::point(POINTING, x, 0.45).at(now)).unwrap();
+            if k % 3 == 0 {
+                rec.observe(Cue::point(GAZE, 1.3 - x / 2.0, 0.5).at(now)).unwrap();
+            }
+            out.extend(rec.step().iter().map(|r| format!("{r:?}")));
+        }
+        out
+    };
+    assert_eq!(run(), run());
+}
