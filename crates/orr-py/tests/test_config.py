@@ -1,0 +1,72 @@
+"""config.rs: orr.RecognizerConfig."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+import orr
+
+
+def test_paper_preset() -> None:
+    c = orr.RecognizerConfig.paper()
+    assert c == orr.RecognizerConfig()
+    assert c.dt == 0.1
+    assert c.modalities == ["gaze", "pointing"]
+    assert (c.width_m, c.depth_m, c.cell_size_m) == (2.0, 1.0, 0.05)
+    assert c.n_consecutive == 3
+    assert c.field_params == orr.FieldParams.paper()
+    assert c.max_persons >= 1 and c.cue_timeout > 0
+
+
+def test_toml_round_trips() -> None:
+    c = orr.RecognizerConfig.paper()
+    text = c.to_toml()
+    assert "[recognizer]" in text
+    assert orr.RecognizerConfig.from_toml_str(text) == c
+
+
+def test_missing_recognizer_table_is_the_paper_preset_and_other_tables_are_ignored() -> None:
+    assert orr.RecognizerConfig.from_toml_str('[daemon]\nanything = "goes"\n') == orr.RecognizerConfig.paper()
+
+
+def test_values_override_the_preset() -> None:
+    c = orr.RecognizerConfig.from_toml_str("[recognizer]\ndt_secs = 0.05\nmax_persons = 2\n")
+    assert (c.dt, c.max_persons) == (0.05, 2)
+    assert c != orr.RecognizerConfig.paper()
+
+
+def test_unknown_key_is_a_config_error_naming_it() -> None:
+    with pytest.raises(orr.ConfigError, match="bogus"):
+        orr.RecognizerConfig.from_toml_str("[recognizer]\nbogus = 1\n")
+
+
+def test_invalid_value_names_the_key_and_rule() -> None:
+    with pytest.raises(orr.ConfigError, match=r"^recognizer\.dt_secs must be finite and > 0 s, got -1$"):
+        orr.RecognizerConfig.from_toml_str("[recognizer]\ndt_secs = -1.0\n")
+
+
+def test_from_toml_reads_a_file(tmp_path: Path) -> None:
+    path = tmp_path / "orr.toml"
+    path.write_text("[recognizer]\ndt_secs = 0.2\n")
+    assert orr.RecognizerConfig.from_toml(path).dt == 0.2
+    assert orr.RecognizerConfig.from_toml(str(path)).dt == 0.2
+    assert orr.Recognizer.from_toml(path).config.dt == 0.2
+
+
+def test_a_missing_file_is_file_not_found(tmp_path: Path) -> None:
+    with pytest.raises(FileNotFoundError):
+        orr.RecognizerConfig.from_toml(tmp_path / "absent.toml")
+
+
+def test_repr_mentions_the_modalities() -> None:
+    assert "modalities=[\"gaze\", \"pointing\"]" in repr(orr.RecognizerConfig.paper())
+
+
+def test_the_shipped_paper_config_is_the_paper_preset() -> None:
+    path = Path(__file__).resolve().parents[3] / "configs" / "paper.toml"
+    if not path.is_file():
+        pytest.skip(f"{path} is not in this checkout")
+    assert orr.RecognizerConfig.from_toml(path) == orr.RecognizerConfig.paper()
+    assert orr.Recognizer.from_toml(path).config == orr.RecognizerConfig.paper()
