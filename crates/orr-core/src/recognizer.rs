@@ -2,7 +2,7 @@
 
 use std::collections::BTreeMap;
 
-use dnf_core::{Field, Grid, Kernel, softmax};
+use dnf_core::{Field, Grid, softmax};
 use nalgebra::Isometry3;
 
 use crate::geometry::derived_variance_m2;
@@ -207,7 +207,8 @@ struct Placed {
 pub struct Recognizer {
     config: RecognizerConfig,
     grid: Grid,
-    kernel: Kernel,
+    /// A field at rest, planned once; each new person gets a clone.
+    blank: Field,
     table_from_camera: Isometry3<f64>,
     objects: BTreeMap<u32, Placed>,
     object_map: Vec<f32>,
@@ -235,12 +236,14 @@ impl Recognizer {
             .kernel
             .build(grid.cell_size_m, config.kernel_cutoff)
             .map_err(|e| ConfigError::Invalid { key: "recognizer.kernel".into(), reason: e.to_string() })?;
+        let blank = Field::new(grid, config.field, &kernel, config.border, config.engine)
+            .map_err(|e| ConfigError::Invalid { key: "recognizer.field".into(), reason: e.to_string() })?;
         let n = grid.cells();
         Ok(Self {
             table_from_camera: config.table_from_camera.isometry(),
             config,
             grid,
-            kernel,
+            blank,
             objects: BTreeMap::new(),
             object_map: vec![0.0; n],
             persons: BTreeMap::new(),
@@ -411,8 +414,7 @@ impl Recognizer {
             if self.persons.len() >= self.config.max_persons {
                 return Err(CueError::TooManyPersons { person_id: cue.person_id, max: self.config.max_persons });
             }
-            let field = Field::new(self.grid, self.config.field, &self.kernel, self.config.border, self.config.engine)
-                .map_err(|_| CueError::TooManyPersons { person_id: cue.person_id, max: 0 })?;
+            let field = self.blank.clone();
             self.persons.insert(
                 cue.person_id,
                 Person {

@@ -1,0 +1,97 @@
+//! The command line (clap derive).
+
+use std::path::PathBuf;
+
+use clap::{Parser, Subcommand};
+
+/// Object reference recognition from gaze and pointing, as a service over iceoryx2 shared memory.
+///
+/// Exit codes: 0 ok, 1 runtime failure (or a replay mismatch), 2 usage or config error.
+/// Logging: RUST_LOG (tracing EnvFilter syntax), default `info`.
+#[derive(Debug, Parser)]
+#[command(name = "orr-daemon", version, about, long_about)]
+pub struct Cli {
+    /// What to do.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Run the service until SIGTERM or SIGINT.
+    Run(RunArgs),
+    /// Start the service and a simulated person referring to four objects in turn; print the referents.
+    Demo(DemoArgs),
+    /// Replay a recording through a fresh recogniser and compare every referent (exit 0 when all match).
+    Replay(ReplayArgs),
+    /// Show or check the configuration.
+    #[command(subcommand)]
+    Config(ConfigCommand),
+    /// The wire contract.
+    #[command(subcommand)]
+    Msgs(MsgsCommand),
+}
+
+/// `run`.
+#[derive(Debug, clap::Args)]
+pub struct RunArgs {
+    /// TOML file with [daemon] and [recognizer] tables (default: the embedded paper preset).
+    #[arg(long, value_name = "FILE")]
+    pub config: Option<PathBuf>,
+    /// Prefix of the service names (overrides daemon.service_prefix).
+    #[arg(long, value_name = "P")]
+    pub service_prefix: Option<String>,
+    /// Record inputs, ticks, referents, field and scene to this MCAP file (overrides daemon.record).
+    #[arg(long, value_name = "FILE.mcap")]
+    pub record: Option<PathBuf>,
+}
+
+/// `demo`.
+#[derive(Debug, clap::Args)]
+pub struct DemoArgs {
+    /// Seconds the simulated person refers to each object.
+    #[arg(long, default_value_t = 5.0, value_name = "SECS", value_parser = parse_secs)]
+    pub secs_per_object: f64,
+    /// Seed of the simulated person.
+    #[arg(long, default_value_t = 7)]
+    pub seed: u64,
+}
+
+fn parse_secs(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(v) if v.is_finite() && (1.0..=60.0).contains(&v) => Ok(v),
+        _ => Err(format!("must be a number of seconds in 1..=60, got {s:?}")),
+    }
+}
+
+/// `replay`.
+#[derive(Debug, clap::Args)]
+pub struct ReplayArgs {
+    /// The recording; for a rotated recording all its files in order, starting with the first.
+    #[arg(required = true, value_name = "FILE.mcap")]
+    pub files: Vec<PathBuf>,
+}
+
+/// `config ...`.
+#[derive(Debug, Subcommand)]
+pub enum ConfigCommand {
+    /// Print the effective configuration as TOML (the embedded preset, or FILE with its defaults filled in).
+    Show {
+        /// A config file to show instead of the preset.
+        #[arg(long, value_name = "FILE")]
+        config: Option<PathBuf>,
+    },
+    /// Check a config file: prints the key and the reason of the first error and exits 2, or "ok".
+    Check {
+        /// The file.
+        file: PathBuf,
+    },
+}
+
+/// `msgs ...`.
+#[derive(Debug, Subcommand)]
+pub enum MsgsCommand {
+    /// Print the memory layout of every wire type, the constants and the service settings as JSON.
+    Layout,
+}

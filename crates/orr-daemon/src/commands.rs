@@ -1,0 +1,83 @@
+//! The subcommands' entry points and their exit codes.
+
+use std::process::ExitCode;
+
+use crate::cli::{Command, ConfigCommand, DemoArgs, MsgsCommand, RunArgs};
+use crate::config::{Config, ConfigError};
+
+/// How a subcommand failed.
+#[derive(Debug, thiserror::Error)]
+pub enum Failure {
+    /// A usage or config error: exit code 2.
+    #[error("{0}")]
+    Config(#[from] ConfigError),
+    /// A runtime failure: exit code 1.
+    #[error("{0:#}")]
+    Runtime(#[from] anyhow::Error),
+    /// Ran, but the result is negative (a replay mismatch): exit code 1, already reported.
+    #[error("failed")]
+    Negative,
+}
+
+impl Failure {
+    /// The process exit code.
+    pub fn exit_code(&self) -> ExitCode {
+        match self {
+            Failure::Config(_) => ExitCode::from(2),
+            Failure::Runtime(_) | Failure::Negative => ExitCode::from(1),
+        }
+    }
+}
+
+/// Runs a parsed command.
+///
+/// # Errors
+/// See [`Failure`].
+pub fn dispatch(command: Command) -> Result<(), Failure> {
+    match command {
+        Command::Run(args) => run(&args),
+        Command::Demo(DemoArgs { secs_per_object, seed }) => {
+            Ok(crate::demo::run(&crate::demo::DemoOptions { secs_per_object, seed })?)
+        }
+        Command::Replay(args) => {
+            if crate::replay::command(&args.files)? {
+                Ok(())
+            } else {
+                Err(Failure::Negative)
+            }
+        }
+        Command::Config(ConfigCommand::Show { config }) => {
+            let config = match config {
+                Some(path) => Config::from_file(&path)?,
+                None => Config::default(),
+            };
+            print!("{}", config.to_toml_string());
+            Ok(())
+        }
+        Command::Config(ConfigCommand::Check { file }) => {
+            Config::from_file(&file)?;
+            println!("{}: ok", file.display());
+            Ok(())
+        }
+        Command::Msgs(MsgsCommand::Layout) => {
+            print!("{}", orr_msgs::layout_json());
+            Ok(())
+        }
+    }
+}
+
+/// The `run` subcommand: the config (file or preset) with the command line's overrides, then the service.
+fn run(args: &RunArgs) -> Result<(), Failure> {
+    let mut config = match &args.config {
+        Some(path) => Config::from_file(path)?,
+        None => Config::default(),
+    };
+    if let Some(prefix) = &args.service_prefix {
+        config.daemon.service_prefix = prefix.clone();
+    }
+    if let Some(record) = &args.record {
+        config.daemon.record = Some(record.clone());
+    }
+    config.validate()?;
+    Ok(crate::service::run(&config)?)
+}

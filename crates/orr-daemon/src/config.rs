@@ -1,0 +1,272 @@
+//! The daemon's configuration: a `[daemon]` table (this crate) next to the `[recognizer]` table (orr-core),
+//! parsed from TOML with unknown keys refused, and validated into typed values.
+
+use std::path::PathBuf;
+use std::time::Duration;
+
+use orr_core::RecognizerConfig;
+use serde::{Deserialize, Serialize};
+
+/// The shipped preset (`configs/paper.toml`); a test checks that it equals the defaults.
+pub const PAPER_TOML: &str = include_str!("../../../configs/paper.toml");
+
+/// A configuration that cannot be used: the dotted key and the reason.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum ConfigError {
+    /// The text is not TOML of the expected shape (unknown key or table, wrong type).
+    #[error("{0}")]
+    Parse(String),
+    /// A value breaks its rule.
+    #[error("{key}: {reason}")]
+    Invalid {
+        /// Dotted key, e.g. `daemon.rate_hz`.
+        key: String,
+        /// What is wrong, with the value given.
+        reason: String,
+    },
+    /// The file cannot be read.
+    #[error("cannot read {path}: {reason}")]
+    Io {
+        /// The file.
+        path: String,
+        /// The OS error.
+        reason: String,
+    },
+}
+
+impl From<orr_core::ConfigError> for ConfigError {
+    fn from(e: orr_core::ConfigError) -> Self {
+        match e {
+            orr_core::ConfigError::Parse(m) => ConfigError::Parse(m),
+            orr_core::ConfigError::Invalid { key, reason } => ConfigError::Invalid { key, reason },
+            other => ConfigError::Parse(other.to_string()),
+        }
+    }
+}
+
+/// The `[daemon]` table. `Default` is the shipped preset.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct DaemonConfig {
+    /// Prefix of the service names (`<prefix>/cues`, ...).
+    pub service_prefix: String,
+    /// Recogniser ticks per second; must equal `1 / recognizer.dt_secs` (the field advances `dt_secs` per tick).
+    pub rate_hz: f64,
+    /// Rate of `<prefix>/field` and of the recorded grid and scene, Hz; 0 turns them off.
+    pub field_rate_hz: f64,
+    /// The person whose field is published (the `FieldInfo` header carries no person id).
+    pub field_person_id: u32,
+    /// Rate of `<prefix>/status`, Hz.
+    pub status_rate_hz: f64,
+    /// Period of the summary log line, seconds.
+    pub summary_secs: f64,
+    /// A stamp further ahead of the daemon's clock than this is rejected (`stamp_in_future`), seconds.
+    pub stamp_tolerance_secs: f64,
+    /// Record to this MCAP file (none: no recording); `run --record` overrides it.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub record: Option<PathBuf>,
+    /// Start a new recording file after this many MiB; 0: never.
+    pub record_rotate_mb: u64,
+    /// Start a new recording file after this many seconds; 0: never.
+    pub record_rotate_secs: u64,
+    /// Close the current chunk and flush the file this often, seconds (a crash loses at most this much).
+    pub record_flush_secs: f64,
+}
+
+impl Default for DaemonConfig {
+    fn default() -> Self {
+        Self {
+            service_prefix: orr_msgs::DEFAULT_PREFIX.to_owned(),
+            rate_hz: 10.0,
+            field_rate_hz: 2.0,
+            field_person_id: 0,
+            status_rate_hz: 1.0,
+            summary_secs: 10.0,
+            stamp_tolerance_secs: 1.0,
+            record: None,
+            record_rotate_mb: 0,
+            record_rotate_secs: 0,
+            record_flush_secs: 1.0,
+        }
+    }
+}
+
+impl DaemonConfig {
+    /// Checks every rule against the recogniser's config; the error names the first key that breaks one.
+    ///
+    /// # Errors
+    /// [`ConfigError::Invalid`] with the dotted key and the reason.
+    pub fn validate(&self, recognizer: &RecognizerConfig) -> Result<(), ConfigError> {
+        let bad = |key: &str, reason: String| Err(ConfigError::Invalid { key: format!("daemon.{key}"), reason });
+        if let Err(e) = orr_msgs::Services::new(&self.service_prefix) {
+            return bad("service_prefix", e.to_string());
+        }
+        if !(self.rate_hz.is_finite() && self.rate_hz > 0.0 && self.rate_hz <= 1000.0) {
+            return bad("rate_hz", format!("must be in (0, 1000] Hz, got {}", self.rate_hz));
+        }
+        let expected = 1.0 / recognizer.dt_secs;
+        if (self.rate_hz - expected).abs() > 1e-6 * expected {
+            return bad(
+                "rate_hz",
+                format!(
+                    "must equal 1 / recognizer.dt_secs = {expected} Hz (the field advances dt_secs per tick), got {}",
+                    self.rate_hz
+                ),
+            );
+        }
+        if !(self.field_rate_hz.is_finite() && self.field_rate_hz >= 0.0 && self.field_rate_hz <= self.rate_hz) {
+            return bad(
+                "field_rate_hz",
+                format!("must be in [0, rate_hz = {}] Hz, got {}", self.rate_hz, self.field_rate_hz),
+            );
+        }
+        if !(self.status_rate_hz.is_finite() && self.status_rate_hz > 0.0 && self.status_rate_hz <= self.rate_hz) {
+            return bad(
+                "status_rate_hz",
+                format!("must be in (0, rate_hz = {}] Hz, got {}", self.rate_hz, self.status_rate_hz),
+            );
+        }
+        for (key, v) in [("summary_secs", self.summary_secs), ("record_flush_secs", self.record_flush_secs)] {
+            if !(v.is_finite() && v > 0.0) {
+                return bad(key, format!("must be finite and > 0 s, got {v}"));
+            }
+        }
+        if !(self.stamp_tolerance_secs.is_finite() && self.stamp_tolerance_secs >= 0.0) {
+            return bad(
+                "stamp_tolerance_secs",
+                format!("must be finite and >= 0 s, got {}", self.stamp_tolerance_secs),
+            );
+        }
+        if self.record.as_ref().is_some_and(|p| p.as_os_str().is_empty()) {
+            return bad("record", "must be a file path (leave the key out for no recording), got \"\"".into());
+        }
+        if self.record_rotate_mb > 1 << 20 {
+            return bad(
+                "record_rotate_mb",
+                format!("must be at most 1048576 MiB (0: off), got {}", self.record_rotate_mb),
+            );
+        }
+        if usize::try_from(self.field_person_id).map_or(true, |id| id >= recognizer.max_persons) {
+            return bad(
+                "field_person_id",
+                format!(
+                    "must be below recognizer.max_persons = {}, got {}",
+                    recognizer.max_persons, self.field_person_id
+                ),
+            );
+        }
+        Ok(())
+    }
+
+    /// The tick period.
+    pub fn tick_period(&self) -> Duration {
+        Duration::from_secs_f64(1.0 / self.rate_hz)
+    }
+}
+
+/// The whole file: `[daemon]` and `[recognizer]`, validated.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Config {
+    /// The `[daemon]` table.
+    pub daemon: DaemonConfig,
+    /// The `[recognizer]` table.
+    pub recognizer: RecognizerConfig,
+}
+
+impl Default for Config {
+    fn default() -> Self {
+        Self { daemon: DaemonConfig::default(), recognizer: RecognizerConfig::paper() }
+    }
+}
+
+impl Config {
+    /// Parses and validates a TOML document with optional `[daemon]` and `[recognizer]` tables (a missing
+    /// table means its defaults); any other top-level key is an error.
+    ///
+    /// # Errors
+    /// [`ConfigError`] naming the key and the reason.
+    pub fn from_toml_str(text: &str) -> Result<Self, ConfigError> {
+        let mut doc: toml::Table = toml::from_str(text).map_err(|e| ConfigError::Parse(e.to_string()))?;
+        let daemon = match doc.remove("daemon") {
+            None => DaemonConfig::default(),
+            Some(value) => {
+                DaemonConfig::deserialize(value).map_err(|e| ConfigError::Parse(format!("in [daemon]: {e}")))?
+            }
+        };
+        doc.remove("recognizer");
+        if let Some(key) = doc.keys().next() {
+            return Err(ConfigError::Parse(format!(
+                "unknown top-level key `{key}`, expected the tables [daemon] and [recognizer]"
+            )));
+        }
+        let recognizer = RecognizerConfig::from_toml_str(text)?;
+        daemon.validate(&recognizer)?;
+        Ok(Self { daemon, recognizer })
+    }
+
+    /// Reads and validates a file.
+    ///
+    /// # Errors
+    /// [`ConfigError::Io`] when it cannot be read, else as [`Config::from_toml_str`].
+    pub fn from_file(path: &std::path::Path) -> Result<Self, ConfigError> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| ConfigError::Io { path: path.display().to_string(), reason: e.to_string() })?;
+        Self::from_toml_str(&text)
+    }
+
+    /// The config as a TOML document (`[daemon]` then `[recognizer]`); parses back to an equal config.
+    pub fn to_toml_string(&self) -> String {
+        #[derive(Serialize)]
+        struct Doc<'a> {
+            daemon: &'a DaemonConfig,
+        }
+        let daemon =
+            toml::to_string_pretty(&Doc { daemon: &self.daemon }).unwrap_or_else(|e| format!("# cannot render: {e}\n"));
+        format!("{daemon}\n{}", self.recognizer.to_toml_string())
+    }
+
+    /// Checks both tables.
+    ///
+    /// # Errors
+    /// [`ConfigError::Invalid`] naming the first key that breaks a rule.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        self.recognizer.validate()?;
+        self.daemon.validate(&self.recognizer)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shipped_paper_toml_equals_the_defaults() {
+        let shipped = Config::from_toml_str(PAPER_TOML).unwrap();
+        assert_eq!(shipped.daemon, DaemonConfig::default());
+        assert_eq!(shipped.recognizer, RecognizerConfig::paper());
+    }
+
+    #[test]
+    fn rendered_config_parses_back() {
+        let mut config = Config::default();
+        config.daemon.record = Some("/tmp/x.mcap".into());
+        config.daemon.record_rotate_secs = 60;
+        assert_eq!(Config::from_toml_str(&config.to_toml_string()).unwrap(), config);
+        assert_eq!(Config::from_toml_str("").unwrap(), Config::default());
+    }
+
+    #[test]
+    fn errors_name_the_key() {
+        let err = |text: &str| Config::from_toml_str(text).unwrap_err().to_string();
+        assert!(err("[daemon]\nrat_hz = 10.0\n").contains("rat_hz"), "{}", err("[daemon]\nrat_hz = 10.0\n"));
+        assert!(err("[daemon]\nrate_hz = 20.0\n").contains("daemon.rate_hz"));
+        assert!(err("[daemon]\nfield_rate_hz = -1.0\n").contains("daemon.field_rate_hz"));
+        assert!(err("[daemon]\nservice_prefix = \"\"\n").contains("daemon.service_prefix"));
+        assert!(err("[deamon]\n").contains("deamon"));
+        assert!(err("[recognizer.field]\ntau_secs = -1.0\n").contains("recognizer.field.tau_secs"));
+        let e = err("[recognizer]\ndt_secs = 0.05\n");
+        assert!(e.contains("daemon.rate_hz"), "{e}");
+        assert!(Config::from_toml_str("[recognizer]\ndt_secs = 0.05\n[daemon]\nrate_hz = 20.0\n").is_ok());
+    }
+}

@@ -1,0 +1,396 @@
+//! The daemon's processing without I/O or clock: wire messages in (with the time they were received),
+//! validation and rejection counting, the recogniser, referents out. The service loop and `replay` share it,
+//! so a recording replays through exactly the code that produced it.
+
+use std::collections::BTreeMap;
+
+use orr_core::{Cue as CoreCue, CueError, Object as CoreObject, ObjectError, Ray, Recognizer, Referent, State};
+use orr_msgs::{CUE_KIND_POINT, Cue, Limits, ObjectList, RejectReason, Status};
+
+use crate::config::Config;
+
+/// Why an input was refused: the counted reason and a human-readable detail.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Rejection {
+    /// The reason counted in [`Status::rejected_by_reason`].
+    pub reason: RejectReason,
+    /// What exactly was wrong.
+    pub detail: String,
+}
+
+impl Rejection {
+    fn new(reason: RejectReason, detail: impl Into<String>) -> Self {
+        Self { reason, detail: detail.into() }
+    }
+}
+
+/// The latest accepted cue of one person and modality, for visualisation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CueView {
+    /// The person.
+    pub person_id: u32,
+    /// The modality index.
+    pub modality: u8,
+    /// Where it meets the table, metres.
+    pub hit_m: [f64; 2],
+    /// The ray's origin and direction (rays only).
+    pub ray: Option<([f64; 3], [f64; 3])>,
+    /// Its stamp, ns.
+    pub stamp_ns: i64,
+}
+
+/// Validation, counting and recognition.
+#[derive(Debug)]
+pub struct Pipeline {
+    recognizer: Recognizer,
+    limits: Limits,
+    tolerance_ns: i64,
+    status: Status,
+    last_objects_stamp_ns: Option<i64>,
+    labels: BTreeMap<u32, String>,
+    cues: BTreeMap<(u32, u8), CueView>,
+    referents: Vec<orr_msgs::Referent>,
+    tick: u64,
+}
+
+impl Pipeline {
+    /// A pipeline for a validated config.
+    ///
+    /// # Errors
+    /// The recogniser's config error.
+    pub fn new(config: &Config) -> Result<Self, orr_core::ConfigError> {
+        let recognizer = Recognizer::new(config.recognizer.clone())?;
+        let limits = Limits {
+            modalities: u8::try_from(config.recognizer.modalities.len()).unwrap_or(u8::MAX),
+            max_persons: u32::try_from(config.recognizer.max_persons).unwrap_or(u32::MAX),
+        };
+        Ok(Self {
+            recognizer,
+            limits,
+            tolerance_ns: (config.daemon.stamp_tolerance_secs * 1e9).round() as i64,
+            status: Status::default(),
+            last_objects_stamp_ns: None,
+            labels: BTreeMap::new(),
+            cues: BTreeMap::new(),
+            referents: Vec::new(),
+            tick: 0,
+        })
+    }
+
+    /// The counters (the caller fills in the publishing and timing ones).
+    pub fn status(&self) -> &Status {
+        &self.status
+    }
+
+    /// The counters, mutable.
+    pub fn status_mut(&mut self) -> &mut Status {
+        &mut self.status
+    }
+
+    /// The recogniser.
+    pub fn recognizer(&self) -> &Recognizer {
+        &self.recognizer
+    }
+
+    /// The label of an object of the current list, if it has one.
+    pub fn label(&self, object_id: u32) -> Option<&str> {
+        self.labels.get(&object_id).map(String::as_str).filter(|l| !l.is_empty())
+    }
+
+    /// The latest accepted cue of each person and modality.
+    pub fn cue_views(&self) -> impl Iterator<Item = &CueView> {
+        self.cues.values()
+    }
+
+    /// Takes in a cue received at `recv_ns` (the daemon's realtime clock).
+    ///
+    /// # Errors
+    /// The [`Rejection`]; it has been counted.
+    pub fn on_cue(&mut self, cue: &Cue, recv_ns: i64) -> Result<(), Rejection> {
+        self.status.received_cues += 1;
+        let result = self.accept_cue(cue, recv_ns);
+        match &result {
+            Ok(()) => self.status.accepted_cues += 1,
+            Err(r) => self.status.record_rejection(r.reason),
+        }
+        result
+    }
+
+    fn accept_cue(&mut self, cue: &Cue, recv_ns: i64) -> Result<(), Rejection> {
+        cue.validate(&self.limits)
+            .map_err(|reason| Rejection::new(reason, describe_wire_cue(reason, cue, &self.limits)))?;
+        if cue.stamp_ns > recv_ns.saturating_add(self.tolerance_ns) {
+            return Err(Rejection::new(
+                RejectReason::StampInFuture,
+                format!("cue stamp is {:.3} s ahead of the daemon's clock", (cue.stamp_ns - recv_ns) as f64 * 1e-9),
+            ));
+        }
+        let modality = usize::from(cue.modality);
+        let (core, ray) = if cue.kind == CUE_KIND_POINT {
+            (CoreCue::point(modality, cue.origin[0], cue.origin[1]), None)
+        } else {
+            let ray = Ray::new(cue.origin, cue.direction).map_err(cue_rejection)?;
+            (CoreCue::ray(modality, ray), Some((cue.origin, cue.direction)))
+        };
+        let mut core = core.at(cue.stamp_ns).by(cue.person_id);
+        if let Some(v) = cue.variance_m2() {
+            core = core.with_variance(v);
+        }
+        if let Some(c) = cue.confidence() {
+            core = core.with_confidence(c);
+        }
+        self.recognizer.observe(core).map_err(cue_rejection)?;
+        let hit_m = match ray {
+            None => [cue.origin[0], cue.origin[1]],
+            Some((o, d)) => match Ray::new(o, d).and_then(|r| r.hit_table()) {
+                Ok(hit) => [hit.x_m, hit.y_m],
+                Err(_) => [o[0], o[1]],
+            },
+        };
+        self.cues.insert(
+            (cue.person_id, cue.modality),
+            CueView { person_id: cue.person_id, modality: cue.modality, hit_m, ray, stamp_ns: cue.stamp_ns },
+        );
+        Ok(())
+    }
+
+    /// Takes in an object list received at `recv_ns`; it replaces the current list as a whole.
+    ///
+    /// # Errors
+    /// The [`Rejection`]; it has been counted and the previous list stays.
+    pub fn on_objects(&mut self, list: &ObjectList, recv_ns: i64) -> Result<(), Rejection> {
+        self.status.received_objects += 1;
+        let result = self.accept_objects(list, recv_ns);
+        match &result {
+            Ok(()) => self.status.accepted_objects += 1,
+            Err(r) => self.status.record_rejection(r.reason),
+        }
+        result
+    }
+
+    fn accept_objects(&mut self, list: &ObjectList, recv_ns: i64) -> Result<(), Rejection> {
+        list.validate().map_err(|reason| {
+            let detail = match reason {
+                RejectReason::OverCapacity => {
+                    format!("object list count {} exceeds MAX_OBJECTS = {}", list.count, orr_msgs::MAX_OBJECTS)
+                }
+                other => format!("object list: {other}"),
+            };
+            Rejection::new(reason, detail)
+        })?;
+        if list.stamp_ns > recv_ns.saturating_add(self.tolerance_ns) {
+            return Err(Rejection::new(
+                RejectReason::StampInFuture,
+                format!(
+                    "object list stamp is {:.3} s ahead of the daemon's clock",
+                    (list.stamp_ns - recv_ns) as f64 * 1e-9
+                ),
+            ));
+        }
+        if let Some(last) = self.last_objects_stamp_ns.filter(|last| list.stamp_ns < *last) {
+            return Err(Rejection::new(
+                RejectReason::StampBackwards,
+                format!("object list stamp {} ns is older than the current list's {last} ns", list.stamp_ns),
+            ));
+        }
+        let objects: Vec<CoreObject> = list
+            .iter()
+            .map(|o| CoreObject {
+                id: o.id,
+                x_m: o.x_m,
+                y_m: o.y_m,
+                radius_m: o.radius_m,
+                label: o.label_lossy().into_owned(),
+            })
+            .collect();
+        self.recognizer.set_objects(&objects).map_err(object_rejection)?;
+        self.labels = objects.into_iter().map(|o| (o.id, o.label)).collect();
+        self.last_objects_stamp_ns = Some(list.stamp_ns);
+        Ok(())
+    }
+
+    /// Runs one tick at `now_ns` (clamped so time never goes backwards; the time used is returned with the
+    /// referents, one per tracked person, as wire messages).
+    pub fn tick(&mut self, now_ns: i64) -> (i64, &[orr_msgs::Referent]) {
+        let now_ns = now_ns.max(self.recognizer.now_ns());
+        self.tick += 1;
+        self.status.ticks += 1;
+        let tick = self.tick;
+        self.referents.clear();
+        if let Ok(referents) = self.recognizer.step_at(now_ns) {
+            self.referents.extend(referents.iter().map(|r| to_wire(r, tick)));
+        }
+        let persons: Vec<u32> = self.recognizer.persons().collect();
+        self.cues.retain(|(p, _), _| persons.contains(p));
+        (now_ns, &self.referents)
+    }
+
+    /// The referents of the last tick.
+    pub fn referents(&self) -> &[orr_msgs::Referent] {
+        &self.referents
+    }
+
+    /// The daemon's tick counter (the same as [`orr_msgs::Referent::tick`] of the last tick).
+    pub fn tick_count(&self) -> u64 {
+        self.tick
+    }
+}
+
+/// The wire form of a referent; `tick` is the daemon's counter.
+pub fn to_wire(r: &Referent, tick: u64) -> orr_msgs::Referent {
+    let state = match r.state {
+        State::Idle => orr_msgs::STATE_IDLE,
+        State::Tracking => orr_msgs::STATE_TRACKING,
+        State::Recognized => orr_msgs::STATE_RECOGNIZED,
+    };
+    orr_msgs::Referent {
+        stamp_ns: r.stamp_ns,
+        tick,
+        person_id: r.person_id,
+        state,
+        has_object: u8::from(r.object_id.is_some()),
+        has_candidate: u8::from(r.candidate_id.is_some()),
+        has_runner_up: u8::from(r.runner_up_id.is_some()),
+        object_id: r.object_id.unwrap_or(0),
+        candidate_id: r.candidate_id.unwrap_or(0),
+        streak: r.streak,
+        confidence: r.confidence,
+        ambiguity: r.ambiguity,
+        runner_up_id: r.runner_up_id.unwrap_or(0),
+        peak_x_m: r.peak_x_m,
+        peak_y_m: r.peak_y_m,
+        peak_u: r.peak_u,
+        _reserved0: [0; 4],
+    }
+}
+
+fn describe_wire_cue(reason: RejectReason, cue: &Cue, limits: &Limits) -> String {
+    match reason {
+        RejectReason::UnknownKind => format!("cue kind {} is neither point (0) nor ray (1)", cue.kind),
+        RejectReason::UnknownModality => {
+            format!("cue modality {} is unknown: {} modalities are configured", cue.modality, limits.modalities)
+        }
+        RejectReason::PersonBeyondBound => {
+            format!("cue person {} is beyond the bound of {} persons", cue.person_id, limits.max_persons)
+        }
+        RejectReason::NonFinite => {
+            format!("cue has a non-finite value: origin {:?}, direction {:?}", cue.origin, cue.direction)
+        }
+        RejectReason::ZeroDirection => "cue ray direction is zero".to_owned(),
+        other => format!("cue: {other}"),
+    }
+}
+
+fn cue_rejection(e: CueError) -> Rejection {
+    let reason = match e {
+        CueError::NonFinite { .. } => RejectReason::NonFinite,
+        CueError::ZeroDirection { .. } => RejectReason::ZeroDirection,
+        CueError::RayParallel { .. } => RejectReason::RayParallel,
+        CueError::RayAway { .. } => RejectReason::RayAway,
+        CueError::OffTable { .. } => RejectReason::OffTable,
+        CueError::UnknownModality { .. } => RejectReason::UnknownModality,
+        CueError::InvalidVariance { .. } => RejectReason::InvalidVariance,
+        CueError::InvalidConfidence { .. } => RejectReason::InvalidConfidence,
+        CueError::TooManyPersons { .. } => RejectReason::PersonBeyondBound,
+        CueError::StampBackwards { .. } => RejectReason::StampBackwards,
+        _ => RejectReason::Other,
+    };
+    Rejection::new(reason, format!("cue: {e}"))
+}
+
+fn object_rejection(e: ObjectError) -> Rejection {
+    let reason = match e {
+        ObjectError::NonFinite { .. } => RejectReason::NonFinite,
+        ObjectError::NegativeRadius { .. } => RejectReason::NegativeRadius,
+        ObjectError::DuplicateId { .. } => RejectReason::DuplicateId,
+        ObjectError::OffTable { .. } => RejectReason::OffTable,
+        _ => RejectReason::Other,
+    };
+    Rejection::new(reason, format!("object list: {e}"))
+}
+
+/// The bytes of a wire message, for recording.
+pub fn bytes_of<T: WireBytes>(value: &T) -> &[u8] {
+    // SAFETY: `WireBytes` is implemented only for the repr(C) orr-msgs types, which have no implicit padding
+    // (orr-msgs checks that every byte belongs to a field), so every byte is initialised.
+    unsafe { std::slice::from_raw_parts((value as *const T).cast::<u8>(), std::mem::size_of::<T>()) }
+}
+
+/// A wire message from its bytes, if the length is right.
+pub fn from_bytes<T: WireBytes>(bytes: &[u8]) -> Option<T> {
+    if bytes.len() != std::mem::size_of::<T>() {
+        return None;
+    }
+    // SAFETY: the length matches and every bit pattern is a valid value of these plain-data types (integers,
+    // floats and byte arrays only); `read_unaligned` copes with any alignment of the buffer.
+    Some(unsafe { std::ptr::read_unaligned(bytes.as_ptr().cast::<T>()) })
+}
+
+/// The plain-data wire types whose bytes can be recorded and read back.
+///
+/// # Safety
+/// Only for `repr(C)` types without padding whose every bit pattern is valid.
+pub unsafe trait WireBytes: Copy {}
+// SAFETY: plain data without padding (checked in orr-msgs).
+unsafe impl WireBytes for Cue {}
+// SAFETY: as above.
+unsafe impl WireBytes for ObjectList {}
+// SAFETY: as above.
+unsafe impl WireBytes for orr_msgs::Referent {}
+// SAFETY: as above.
+unsafe impl WireBytes for Status {}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use orr_msgs::{MODALITY_POINTING, Object};
+
+    #[test]
+    fn a_pointed_at_object_is_recognised_and_bad_input_is_counted() {
+        let mut p = Pipeline::new(&Config::default()).unwrap();
+        let t0 = 1_700_000_000_000_000_000_i64;
+        let list = ObjectList::from_objects(
+            t0,
+            &[Object::new(1, 0.5, 0.5, 0.04), Object::new(2, 1.5, 0.5, 0.04).with_label("cup")],
+        )
+        .unwrap();
+        p.on_objects(&list, t0).unwrap();
+        let mut over = list;
+        over.count = 65;
+        assert_eq!(p.on_objects(&over, t0).unwrap_err().reason, RejectReason::OverCapacity);
+        assert_eq!(
+            p.on_cue(&Cue::point(t0, 9, MODALITY_POINTING, 1.0, 0.5), t0).unwrap_err().reason,
+            RejectReason::PersonBeyondBound
+        );
+        assert_eq!(
+            p.on_cue(&Cue::ray(t0, 0, 0, [1.0, 0.0, 0.5], [0.0, 0.0, 1.0]), t0).unwrap_err().reason,
+            RejectReason::RayAway
+        );
+        assert_eq!(
+            p.on_cue(&Cue::point(t0 + 5_000_000_000, 0, 0, 1.0, 0.5), t0).unwrap_err().reason,
+            RejectReason::StampInFuture
+        );
+        let mut recognized = None;
+        for k in 0..20 {
+            let now = t0 + k * 100_000_000;
+            p.on_cue(&Cue::point(now, 0, MODALITY_POINTING, 1.49, 0.51), now).unwrap();
+            let (_, refs) = p.tick(now);
+            if refs[0].state == orr_msgs::STATE_RECOGNIZED {
+                recognized = refs[0].object();
+                break;
+            }
+        }
+        assert_eq!(recognized, Some(2));
+        assert_eq!(p.label(2), Some("cup"));
+        assert_eq!(p.status().rejected_total, 4);
+        assert_eq!(p.status().rejected(RejectReason::OverCapacity), 1);
+    }
+
+    #[test]
+    fn wire_bytes_round_trip() {
+        let cue = Cue::ray(5, 1, 0, [f64::NAN, 0.0, 1.0], [0.0, 1.0, -1.0]).with_confidence(0.5);
+        let back: Cue = from_bytes(bytes_of(&cue)).unwrap();
+        assert_eq!(bytes_of(&back), bytes_of(&cue));
+        assert!(from_bytes::<Cue>(&[0; 3]).is_none());
+    }
+}

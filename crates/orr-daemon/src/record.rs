@@ -1,0 +1,290 @@
+//! Recording to MCAP (zstd chunks): every input with the time it was received and its outcome, a marker per
+//! tick (its time and how many inputs came before it), every referent, the status, the field as
+//! `foxglove.Grid` and the scene as `foxglove.SceneUpdate`. The effective config is a metadata record, so
+//! `orr-daemon replay` can rebuild the recogniser; size- or time-based rotation starts numbered files.
+
+use std::collections::BTreeMap;
+use std::fs::File;
+use std::io::BufWriter;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use base64::Engine as _;
+use base64::engine::general_purpose::STANDARD as BASE64;
+use orr_msgs::{Cue, ObjectList, Referent, RejectReason, Status};
+use serde_json::{Value, json};
+
+use crate::config::Config;
+use crate::foxglove;
+use crate::pipeline::{Rejection, bytes_of};
+
+/// Topic of the received cues.
+pub const TOPIC_CUES: &str = "/orr/cues";
+/// Topic of the received object lists.
+pub const TOPIC_OBJECTS: &str = "/orr/objects";
+/// Topic of the tick markers.
+pub const TOPIC_TICKS: &str = "/orr/ticks";
+/// Topic of the referents.
+pub const TOPIC_REFERENTS: &str = "/orr/referents";
+/// Topic of the status counters.
+pub const TOPIC_STATUS: &str = "/orr/status";
+/// Topic of the field (`foxglove.Grid`).
+pub const TOPIC_FIELD: &str = "/orr/field";
+/// Topic of the scene (`foxglove.SceneUpdate`).
+pub const TOPIC_SCENE: &str = "/orr/scene";
+/// Name of the metadata record that holds the config.
+pub const METADATA_NAME: &str = "orr-daemon";
+
+const CUE_SCHEMA: &str = r#"{"title": "orr.CueRecord", "type": "object", "description": "A cue as received: raw is the base64 of the orr::Cue.v1 bytes", "properties": {"seq": {"type": "integer"}, "recv_ns": {"type": "integer"}, "raw": {"type": "string", "contentEncoding": "base64"}, "accepted": {"type": "boolean"}, "reason": {"type": ["string", "null"]}, "detail": {"type": ["string", "null"]}, "cue": {"type": "object"}}}"#;
+const OBJECTS_SCHEMA: &str = r#"{"title": "orr.ObjectListRecord", "type": "object", "description": "An object list as received: raw is the base64 of the orr::ObjectList.v1 bytes", "properties": {"seq": {"type": "integer"}, "recv_ns": {"type": "integer"}, "raw": {"type": "string", "contentEncoding": "base64"}, "accepted": {"type": "boolean"}, "reason": {"type": ["string", "null"]}, "detail": {"type": ["string", "null"]}, "list": {"type": "object"}}}"#;
+const TICK_SCHEMA: &str = r#"{"title": "orr.Tick", "type": "object", "description": "A recogniser tick: it ran at now_ns after the first `inputs` inputs (by seq)", "properties": {"tick": {"type": "integer"}, "now_ns": {"type": "integer"}, "inputs": {"type": "integer"}}}"#;
+const REFERENT_SCHEMA: &str = r#"{"title": "orr.Referent", "type": "object", "description": "orr::Referent.v1 as JSON; raw is the base64 of its bytes", "properties": {"raw": {"type": "string", "contentEncoding": "base64"}, "tick": {"type": "integer"}, "stamp_ns": {"type": "integer"}, "person_id": {"type": "integer"}, "state": {"type": "string"}, "object_id": {"type": ["integer", "null"]}, "label": {"type": ["string", "null"]}, "candidate_id": {"type": ["integer", "null"]}, "streak": {"type": "integer"}, "confidence": {"type": "number"}, "ambiguity": {"type": "number"}, "runner_up_id": {"type": ["integer", "null"]}, "peak_x_m": {"type": "number"}, "peak_y_m": {"type": "number"}, "peak_u": {"type": "number"}}}"#;
+const STATUS_SCHEMA: &str =
+    r#"{"title": "orr.Status", "type": "object", "description": "orr::Status.v1 counters as JSON"}"#;
+
+/// Opens and rotates recording files and writes the records.
+pub struct Recorder {
+    base: PathBuf,
+    config: Config,
+    rotate_bytes: u64,
+    rotate_secs: u64,
+    segment: u32,
+    file: Option<Segment>,
+    seq: u64,
+}
+
+struct Segment {
+    path: PathBuf,
+    writer: mcap::Writer<BufWriter<File>>,
+    channels: BTreeMap<&'static str, u16>,
+    sequence: u32,
+    opened: Instant,
+}
+
+impl std::fmt::Debug for Recorder {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Recorder").field("base", &self.base).field("segment", &self.segment).finish_non_exhaustive()
+    }
+}
+
+/// The path of segment `n` of a recording at `base`: `base` itself for 0, `<stem>-<n:03>.<ext>` after.
+pub fn segment_path(base: &Path, n: u32) -> PathBuf {
+    if n == 0 {
+        return base.to_path_buf();
+    }
+    let stem = base.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "recording".into());
+    let ext = base.extension().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "mcap".into());
+    base.with_file_name(format!("{stem}-{n:03}.{ext}"))
+}
+
+fn sample_json(raw: &[u8], seq: u64, recv_ns: i64, outcome: &Result<(), Rejection>) -> serde_json::Map<String, Value> {
+    let mut m = serde_json::Map::new();
+    m.insert("seq".into(), seq.into());
+    m.insert("recv_ns".into(), recv_ns.into());
+    m.insert("raw".into(), BASE64.encode(raw).into());
+    m.insert("accepted".into(), outcome.is_ok().into());
+    m.insert("reason".into(), outcome.as_ref().err().map(|r| r.reason.name()).into());
+    m.insert("detail".into(), outcome.as_ref().err().map(|r| r.detail.clone()).into());
+    m
+}
+
+/// A referent as JSON (with its raw bytes).
+pub fn referent_json(r: &Referent, label: Option<&str>) -> Value {
+    json!({
+        "raw": BASE64.encode(bytes_of(r)),
+        "tick": r.tick,
+        "stamp_ns": r.stamp_ns,
+        "person_id": r.person_id,
+        "state": r.state_name().unwrap_or("unknown"),
+        "object_id": r.object(),
+        "label": label,
+        "candidate_id": r.candidate(),
+        "streak": r.streak,
+        "confidence": r.confidence,
+        "ambiguity": r.ambiguity,
+        "runner_up_id": r.runner_up(),
+        "peak_x_m": r.peak_x_m,
+        "peak_y_m": r.peak_y_m,
+        "peak_u": r.peak_u,
+    })
+}
+
+/// The status counters as JSON, with the rejections by reason name.
+pub fn status_json(s: &Status) -> Value {
+    let by_reason: serde_json::Map<String, Value> =
+        RejectReason::ALL.iter().map(|r| (r.name().to_owned(), s.rejected(*r).into())).collect();
+    json!({
+        "stamp_ns": s.stamp_ns, "uptime_ns": s.uptime_ns, "received_cues": s.received_cues,
+        "received_objects": s.received_objects, "accepted_cues": s.accepted_cues,
+        "accepted_objects": s.accepted_objects, "rejected_total": s.rejected_total, "rejected_by_reason": by_reason,
+        "referents_published": s.referents_published, "fields_published": s.fields_published, "ticks": s.ticks,
+        "tick_overruns": s.tick_overruns,
+    })
+}
+
+impl Recorder {
+    /// Starts recording at `base` (segment 0), creating its directory if needed.
+    ///
+    /// # Errors
+    /// When the file cannot be created or written.
+    pub fn create(base: &Path, config: &Config) -> anyhow::Result<Self> {
+        let mut r = Self {
+            base: base.to_path_buf(),
+            config: config.clone(),
+            rotate_bytes: config.daemon.record_rotate_mb.saturating_mul(1 << 20),
+            rotate_secs: config.daemon.record_rotate_secs,
+            segment: 0,
+            file: None,
+            seq: 0,
+        };
+        r.open()?;
+        Ok(r)
+    }
+
+    /// The file being written.
+    pub fn path(&self) -> Option<&Path> {
+        self.file.as_ref().map(|f| f.path.as_path())
+    }
+
+    fn open(&mut self) -> anyhow::Result<()> {
+        use anyhow::Context as _;
+        let path = segment_path(&self.base, self.segment);
+        if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+            std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+        }
+        let file = File::create(&path).with_context(|| format!("creating {}", path.display()))?;
+        let mut writer = mcap::WriteOptions::new()
+            .compression(Some(mcap::Compression::Zstd))
+            .profile("")
+            .library(concat!("orr-daemon ", env!("CARGO_PKG_VERSION")))
+            .create(BufWriter::new(file))?;
+        let mut metadata = BTreeMap::new();
+        metadata.insert("version".to_owned(), env!("CARGO_PKG_VERSION").to_owned());
+        metadata.insert("config".to_owned(), self.config.to_toml_string());
+        metadata.insert("segment".to_owned(), self.segment.to_string());
+        metadata.insert("first_seq".to_owned(), self.seq.to_string());
+        writer.write_metadata(&mcap::records::Metadata { name: METADATA_NAME.to_owned(), metadata })?;
+        let mut channels = BTreeMap::new();
+        let specs: [(&'static str, &str, &str); 7] = [
+            (TOPIC_OBJECTS, "orr.ObjectListRecord", OBJECTS_SCHEMA),
+            (TOPIC_CUES, "orr.CueRecord", CUE_SCHEMA),
+            (TOPIC_TICKS, "orr.Tick", TICK_SCHEMA),
+            (TOPIC_REFERENTS, "orr.Referent", REFERENT_SCHEMA),
+            (TOPIC_STATUS, "orr.Status", STATUS_SCHEMA),
+            (TOPIC_FIELD, foxglove::GRID_SCHEMA_NAME, foxglove::GRID_SCHEMA),
+            (TOPIC_SCENE, foxglove::SCENE_SCHEMA_NAME, foxglove::SCENE_SCHEMA),
+        ];
+        for (topic, name, schema) in specs {
+            let schema_id = writer.add_schema(name, "jsonschema", schema.as_bytes())?;
+            let id = writer.add_channel(schema_id, topic, "json", &BTreeMap::new())?;
+            channels.insert(topic, id);
+        }
+        tracing::info!(path = %path.display(), segment = self.segment, "recording");
+        self.file = Some(Segment { path, writer, channels, sequence: 0, opened: Instant::now() });
+        Ok(())
+    }
+
+    fn write(&mut self, topic: &'static str, time_ns: i64, value: &Value) -> anyhow::Result<()> {
+        let Some(f) = self.file.as_mut() else { return Ok(()) };
+        let Some(&channel_id) = f.channels.get(topic) else { return Ok(()) };
+        f.sequence = f.sequence.wrapping_add(1);
+        let t = u64::try_from(time_ns).unwrap_or(0);
+        let header = mcap::records::MessageHeader { channel_id, sequence: f.sequence, log_time: t, publish_time: t };
+        f.writer.write_to_known_channel(&header, &serde_json::to_vec(value)?)?;
+        Ok(())
+    }
+
+    /// Records a received cue and its outcome.
+    ///
+    /// # Errors
+    /// A write error.
+    pub fn cue(&mut self, cue: &Cue, recv_ns: i64, outcome: &Result<(), Rejection>) -> anyhow::Result<()> {
+        let mut m = sample_json(bytes_of(cue), self.seq, recv_ns, outcome);
+        self.seq += 1;
+        m.insert(
+            "cue".into(),
+            json!({"stamp_ns": cue.stamp_ns, "person_id": cue.person_id, "modality": cue.modality, "kind": cue.kind,
+                   "flags": cue.flags, "origin": cue.origin, "direction": cue.direction,
+                   "variance_m2": cue.variance_m2(), "confidence": cue.confidence()}),
+        );
+        self.write(TOPIC_CUES, recv_ns, &Value::Object(m))
+    }
+
+    /// Records a received object list and its outcome.
+    ///
+    /// # Errors
+    /// A write error.
+    pub fn objects(&mut self, list: &ObjectList, recv_ns: i64, outcome: &Result<(), Rejection>) -> anyhow::Result<()> {
+        let mut m = sample_json(bytes_of(list), self.seq, recv_ns, outcome);
+        self.seq += 1;
+        let objects: Vec<Value> = list
+            .iter()
+            .map(|o| json!({"id": o.id, "x_m": o.x_m, "y_m": o.y_m, "radius_m": o.radius_m, "label": o.label_lossy()}))
+            .collect();
+        m.insert("list".into(), json!({"stamp_ns": list.stamp_ns, "count": list.count, "objects": objects}));
+        self.write(TOPIC_OBJECTS, recv_ns, &Value::Object(m))
+    }
+
+    /// Records a tick marker and its referents.
+    ///
+    /// # Errors
+    /// A write error.
+    pub fn tick(&mut self, tick: u64, now_ns: i64, referents: &[(Referent, Option<String>)]) -> anyhow::Result<()> {
+        self.write(TOPIC_TICKS, now_ns, &json!({"tick": tick, "now_ns": now_ns, "inputs": self.seq}))?;
+        for (r, label) in referents {
+            self.write(TOPIC_REFERENTS, now_ns, &referent_json(r, label.as_deref()))?;
+        }
+        Ok(())
+    }
+
+    /// Records the status counters.
+    ///
+    /// # Errors
+    /// A write error.
+    pub fn status(&mut self, status: &Status) -> anyhow::Result<()> {
+        self.write(TOPIC_STATUS, status.stamp_ns, &status_json(status))
+    }
+
+    /// Records the field and the scene.
+    ///
+    /// # Errors
+    /// A write error.
+    pub fn visuals(&mut self, now_ns: i64, grid: &Value, scene: &Value) -> anyhow::Result<()> {
+        self.write(TOPIC_FIELD, now_ns, grid)?;
+        self.write(TOPIC_SCENE, now_ns, scene)
+    }
+
+    /// Closes the current chunk and flushes it to the file; then starts the next file if the current one
+    /// has reached its size or age.
+    ///
+    /// # Errors
+    /// A write error.
+    pub fn flush_and_rotate(&mut self) -> anyhow::Result<()> {
+        let Some(f) = self.file.as_mut() else { return Ok(()) };
+        f.writer.flush()?;
+        let size = std::fs::metadata(&f.path).map(|m| m.len()).unwrap_or(0);
+        let age = f.opened.elapsed().as_secs();
+        if (self.rotate_bytes > 0 && size >= self.rotate_bytes) || (self.rotate_secs > 0 && age >= self.rotate_secs) {
+            self.finish_segment()?;
+            self.segment += 1;
+            self.open()?;
+        }
+        Ok(())
+    }
+
+    fn finish_segment(&mut self) -> anyhow::Result<()> {
+        if let Some(mut f) = self.file.take() {
+            f.writer.finish()?;
+            tracing::info!(path = %f.path.display(), "recording finished");
+        }
+        Ok(())
+    }
+
+    /// Writes the summary and closes the file.
+    ///
+    /// # Errors
+    /// A write error.
+    pub fn finish(mut self) -> anyhow::Result<()> {
+        self.finish_segment()
+    }
+}

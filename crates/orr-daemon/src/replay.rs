@@ -1,0 +1,233 @@
+//! `orr-daemon replay`: runs a recording's inputs, at their recorded receive and tick times, through a fresh
+//! [`Pipeline`] built from the recorded config, and compares every referent with the recorded one, byte for
+//! byte.
+
+use std::collections::VecDeque;
+use std::path::PathBuf;
+
+use anyhow::{Context as _, bail};
+use base64::Engine as _;
+use base64::engine::general_purpose::STANDARD as BASE64;
+use mcap::read::Options;
+use mcap::records::Record;
+use orr_msgs::{Cue, ObjectList, Referent};
+use serde_json::Value;
+
+use crate::config::Config;
+use crate::pipeline::{Pipeline, Rejection, WireBytes, bytes_of, from_bytes};
+use crate::record::{METADATA_NAME, TOPIC_CUES, TOPIC_OBJECTS, TOPIC_REFERENTS, TOPIC_TICKS};
+
+/// What a replay found.
+#[derive(Debug, Default, Clone, PartialEq)]
+pub struct ReplayReport {
+    /// Files read.
+    pub files: usize,
+    /// Inputs (cues and object lists) replayed.
+    pub inputs: u64,
+    /// Ticks replayed.
+    pub ticks: u64,
+    /// Referents compared.
+    pub referents: u64,
+    /// Referents or input outcomes that differ, ticks whose input count differs, referents missing on a side.
+    pub mismatches: u64,
+    /// The first few mismatches, described.
+    pub details: Vec<String>,
+    /// Whether every file ended with its summary (a file cut short by a crash has none).
+    pub complete: bool,
+}
+
+impl ReplayReport {
+    fn mismatch(&mut self, what: String) {
+        self.mismatches += 1;
+        if self.details.len() < 10 {
+            self.details.push(what);
+        }
+    }
+}
+
+/// The `orr-daemon` metadata of a recording file: its config and segment number.
+///
+/// # Errors
+/// When the file has no such record or its config does not parse.
+pub fn recorded_config(buf: &[u8]) -> anyhow::Result<(Config, u32)> {
+    for record in mcap::read::LinearReader::new_with_options(buf, Options::IgnoreEndMagic.into())? {
+        let Ok(Record::Metadata(m)) = record else { continue };
+        if m.name != METADATA_NAME {
+            continue;
+        }
+        let text = m.metadata.get("config").context("the metadata has no config")?;
+        let config = Config::from_toml_str(text).context("the recorded config does not parse")?;
+        let segment = m.metadata.get("segment").and_then(|s| s.parse().ok()).unwrap_or(0);
+        return Ok((config, segment));
+    }
+    bail!("no `{METADATA_NAME}` metadata record: not a recording of orr-daemon")
+}
+
+fn decode<T: WireBytes>(v: &Value, key: &str) -> anyhow::Result<T> {
+    let raw = v[key].as_str().with_context(|| format!("no `{key}`"))?;
+    let bytes = BASE64.decode(raw).context("bad base64")?;
+    from_bytes(&bytes).with_context(|| format!("`{key}` has {} bytes, not {}", bytes.len(), size_of::<T>()))
+}
+
+fn same_outcome(recorded: &Value, replayed: &Result<(), Rejection>) -> bool {
+    let accepted = recorded["accepted"].as_bool().unwrap_or(false);
+    let reason = recorded["reason"].as_str();
+    match replayed {
+        Ok(()) => accepted,
+        Err(r) => !accepted && reason == Some(r.reason.name()),
+    }
+}
+
+/// Replays the files in order (the segments of one recording, starting at segment 0).
+///
+/// # Errors
+/// When a file cannot be read or is not a recording of orr-daemon; mismatches are in the report.
+pub fn replay(files: &[PathBuf]) -> anyhow::Result<ReplayReport> {
+    let mut report = ReplayReport { complete: true, ..ReplayReport::default() };
+    let mut pipeline: Option<(Pipeline, Config, u32)> = None;
+    let mut pending: VecDeque<Referent> = VecDeque::new();
+    for path in files {
+        let buf = std::fs::read(path).with_context(|| format!("reading {}", path.display()))?;
+        let (config, segment) = recorded_config(&buf).with_context(|| format!("in {}", path.display()))?;
+        match &mut pipeline {
+            None => {
+                if segment != 0 {
+                    bail!(
+                        "{} is segment {segment} of a rotated recording; replay it together with the earlier \
+                         segments, starting with segment 0",
+                        path.display()
+                    );
+                }
+                pipeline = Some((Pipeline::new(&config)?, config, 0));
+            }
+            Some((_, first, last)) => {
+                if config != *first || segment != *last + 1 {
+                    bail!("{} is not the next segment of the same recording (segment {segment})", path.display());
+                }
+                *last = segment;
+            }
+        }
+        let Some((p, _, _)) = pipeline.as_mut() else { bail!("no pipeline") };
+        report.files += 1;
+        if mcap::Summary::read(&buf).ok().flatten().is_none() {
+            report.complete = false;
+        }
+        replay_file(&buf, p, &mut pending, &mut report).with_context(|| format!("in {}", path.display()))?;
+    }
+    for r in pending.drain(..) {
+        report
+            .mismatch(format!("tick {}: replayed referent of person {} is not in the recording", r.tick, r.person_id));
+    }
+    Ok(report)
+}
+
+fn replay_file(
+    buf: &[u8],
+    p: &mut Pipeline,
+    pending: &mut VecDeque<Referent>,
+    report: &mut ReplayReport,
+) -> anyhow::Result<()> {
+    for message in mcap::MessageStream::new_with_options(buf, Options::IgnoreEndMagic.into())? {
+        let message = match message {
+            Ok(m) => m,
+            Err(e) => {
+                // A file cut short by a crash ends in a partial chunk.
+                tracing::warn!("recording ends early: {e}");
+                report.complete = false;
+                break;
+            }
+        };
+        let topic = message.channel.topic.as_str();
+        if ![TOPIC_CUES, TOPIC_OBJECTS, TOPIC_TICKS, TOPIC_REFERENTS].contains(&topic) {
+            continue;
+        }
+        let v: Value =
+            serde_json::from_slice(&message.data).with_context(|| format!("a {topic} message is not JSON"))?;
+        match topic {
+            TOPIC_CUES | TOPIC_OBJECTS => {
+                let recv_ns = v["recv_ns"].as_i64().context("no recv_ns")?;
+                let seq = v["seq"].as_u64().unwrap_or(0);
+                let outcome = if topic == TOPIC_CUES {
+                    p.on_cue(&decode::<Cue>(&v, "raw")?, recv_ns)
+                } else {
+                    p.on_objects(&decode::<ObjectList>(&v, "raw")?, recv_ns)
+                };
+                report.inputs += 1;
+                if !same_outcome(&v, &outcome) {
+                    report.mismatch(format!(
+                        "input {seq} ({topic}): recorded {}, replayed {:?}",
+                        v["reason"].as_str().unwrap_or("accepted"),
+                        outcome.err().map(|r| r.reason.name())
+                    ));
+                }
+            }
+            TOPIC_TICKS => {
+                for r in pending.drain(..) {
+                    report.mismatch(format!(
+                        "tick {}: replayed referent of person {} is not in the recording",
+                        r.tick, r.person_id
+                    ));
+                }
+                let now_ns = v["now_ns"].as_i64().context("no now_ns")?;
+                let tick = v["tick"].as_u64().unwrap_or(0);
+                let (_, refs) = p.tick(now_ns);
+                pending.extend(refs.iter().copied());
+                report.ticks += 1;
+                if p.tick_count() != tick {
+                    report.mismatch(format!("tick {tick}: replayed as tick {}", p.tick_count()));
+                }
+            }
+            _ => {
+                let recorded: Referent = decode(&v, "raw")?;
+                report.referents += 1;
+                match pending.pop_front() {
+                    Some(replayed) if bytes_of(&replayed) == bytes_of(&recorded) => {}
+                    Some(replayed) => report.mismatch(format!(
+                        "tick {} person {}: recorded {} object {:?} confidence {}, replayed {} object {:?} confidence {}",
+                        recorded.tick,
+                        recorded.person_id,
+                        recorded.state_name().unwrap_or("?"),
+                        recorded.object(),
+                        recorded.confidence,
+                        replayed.state_name().unwrap_or("?"),
+                        replayed.object(),
+                        replayed.confidence
+                    )),
+                    None => report.mismatch(format!(
+                        "tick {} person {}: recorded referent has no replayed counterpart",
+                        recorded.tick, recorded.person_id
+                    )),
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The `replay` subcommand: prints the report; `Ok(true)` when every referent matched.
+///
+/// # Errors
+/// When a file cannot be replayed at all.
+pub fn command(files: &[PathBuf]) -> anyhow::Result<bool> {
+    let report = replay(files)?;
+    let names: Vec<String> = files.iter().map(|p| p.display().to_string()).collect();
+    println!(
+        "replayed {}: {} inputs, {} ticks, {} referents compared",
+        names.join(", "),
+        report.inputs,
+        report.ticks,
+        report.referents
+    );
+    if !report.complete {
+        println!("note: the recording has no summary (it was cut short); replayed up to its last whole chunk");
+    }
+    for d in &report.details {
+        println!("mismatch: {d}");
+    }
+    if report.mismatches == 0 {
+        println!("all {} referents match the recording bit for bit", report.referents);
+    } else {
+        println!("{} mismatches", report.mismatches);
+    }
+    Ok(report.mismatches == 0)
+}

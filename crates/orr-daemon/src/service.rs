@@ -1,0 +1,340 @@
+//! The service: iceoryx2 ports around the [`Pipeline`], a WaitSet that sleeps until there is input or a
+//! tick is due, the status and summary, the recording, and a clean stop on SIGTERM or SIGINT.
+
+use std::time::{Duration, Instant};
+
+use anyhow::Context as _;
+use iceoryx2::prelude::*;
+use iceoryx2::waitset::WaitSetRunResult;
+use orr_msgs::{
+    CUES_SETTINGS, Cue, FIELD_SETTINGS, FieldInfo, INPUT_EVENT_SETTINGS, OBJECTS_SETTINGS, ObjectList,
+    REFERENTS_SETTINGS, Referent, STATE_RECOGNIZED, STATUS_SETTINGS, Services, Status,
+};
+
+use crate::clock::realtime_ns;
+use crate::config::Config;
+use crate::foxglove::{self, GridGeometry, SceneObject};
+use crate::pipeline::{CueView, Pipeline};
+use crate::ratelimit::RejectLog;
+use crate::record::Recorder;
+
+/// How often one reason may be logged.
+const REJECT_LOG_PERIOD: Duration = Duration::from_secs(5);
+
+/// Removes the resources that dead iceoryx2 nodes (crashed earlier runs, killed peers) left behind.
+pub fn cleanup_dead_nodes() {
+    let (mut cleaned, mut failed, mut other) = (0u32, 0u32, 0u32);
+    let listed = Node::<ipc::Service>::list(iceoryx2::config::Config::global_config(), |state| {
+        match state {
+            NodeState::Dead(view) => match view.try_remove_stale_resources() {
+                Ok(()) => cleaned += 1,
+                Err(e) => {
+                    failed += 1;
+                    tracing::debug!("could not clean up a dead node: {e:?}");
+                }
+            },
+            NodeState::Alive(_) => {}
+            state => {
+                other += 1;
+                tracing::debug!("node in state {state:?} left alone");
+            }
+        }
+        CallbackProgression::Continue
+    });
+    tracing::debug!(cleaned, failed, other, "dead node cleanup");
+    if let Err(e) = listed {
+        tracing::warn!("could not list iceoryx2 nodes to clean up dead ones: {e:?}");
+    }
+    if cleaned > 0 || failed > 0 {
+        tracing::info!(cleaned, failed, "removed stale iceoryx2 resources of dead nodes");
+    }
+}
+
+/// Runs the service until SIGTERM or SIGINT, recording to the config's `record` path if it has one.
+///
+/// # Errors
+/// When the services cannot be opened or the WaitSet fails; bad input never is an error.
+pub fn run(config: &Config) -> anyhow::Result<()> {
+    let services = Services::new(&config.daemon.service_prefix)?;
+    cleanup_dead_nodes();
+    let node = NodeBuilder::new()
+        .name(&NodeName::new("orr-daemon").context("node name")?)
+        .create::<ipc::Service>()
+        .context("creating the iceoryx2 node")?;
+
+    let service_name = |name: &str| ServiceName::new(name).with_context(|| format!("service name {name:?}"));
+    let cues_name = service_name(services.cues())?;
+    let objects_name = service_name(services.objects())?;
+    let open = |what: &str| format!("opening {what} (is another peer using other settings or types?)");
+    let cues = CUES_SETTINGS
+        .apply(node.service_builder(&cues_name).publish_subscribe::<Cue>())
+        .open_or_create()
+        .with_context(|| open(services.cues()))?;
+    let cues_event = INPUT_EVENT_SETTINGS
+        .apply(node.service_builder(&cues_name).event())
+        .open_or_create()
+        .with_context(|| open("the cues event service"))?;
+    let objects = OBJECTS_SETTINGS
+        .apply(node.service_builder(&objects_name).publish_subscribe::<ObjectList>())
+        .open_or_create()
+        .with_context(|| open(services.objects()))?;
+    let objects_event = INPUT_EVENT_SETTINGS
+        .apply(node.service_builder(&objects_name).event())
+        .open_or_create()
+        .with_context(|| open("the objects event service"))?;
+    let referents = REFERENTS_SETTINGS
+        .apply(node.service_builder(&service_name(services.referents())?).publish_subscribe::<Referent>())
+        .open_or_create()
+        .with_context(|| open(services.referents()))?;
+    let field = FIELD_SETTINGS
+        .apply(
+            node.service_builder(&service_name(services.field())?)
+                .publish_subscribe::<[f32]>()
+                .user_header::<FieldInfo>(),
+        )
+        .open_or_create()
+        .with_context(|| open(services.field()))?;
+    let status = STATUS_SETTINGS
+        .apply(node.service_builder(&service_name(services.status())?).publish_subscribe::<Status>())
+        .open_or_create()
+        .with_context(|| open(services.status()))?;
+
+    let cue_sub = cues.subscriber_builder().create().context("cue subscriber")?;
+    let cue_listener = cues_event.listener_builder().create().context("cue listener")?;
+    let object_sub = objects.subscriber_builder().create().context("object subscriber")?;
+    let object_listener = objects_event.listener_builder().create().context("object listener")?;
+    let referent_pub = referents.publisher_builder().create().context("referent publisher")?;
+    let mut pipeline = Pipeline::new(config).context("building the recogniser")?;
+    let grid = *pipeline.recognizer().grid();
+    let geometry = GridGeometry { rows: grid.rows, cols: grid.cols, cell_size_m: grid.cell_size_m };
+    let field_pub =
+        field.publisher_builder().initial_max_slice_len(grid.cells()).create().context("field publisher")?;
+    let status_pub = status.publisher_builder().create().context("status publisher")?;
+
+    let mut recorder = match &config.daemon.record {
+        Some(path) => Some(Recorder::create(path, config)?),
+        None => None,
+    };
+
+    let waitset = WaitSetBuilder::new().create::<ipc::Service>().context("creating the WaitSet")?;
+    let _cue_guard = waitset.attach_notification(&cue_listener).context("attaching the cue listener")?;
+    let _object_guard = waitset.attach_notification(&object_listener).context("attaching the object listener")?;
+    let period = config.daemon.tick_period();
+    let tick_guard = waitset.attach_interval(period).context("attaching the tick interval")?;
+
+    let started = Instant::now();
+    let field_every = if config.daemon.field_rate_hz > 0.0 {
+        Some(((config.daemon.rate_hz / config.daemon.field_rate_hz).round() as u64).max(1))
+    } else {
+        None
+    };
+    let status_period = Duration::from_secs_f64(1.0 / config.daemon.status_rate_hz);
+    let summary_period = Duration::from_secs_f64(config.daemon.summary_secs);
+    let flush_period = Duration::from_secs_f64(config.daemon.record_flush_secs);
+    let (mut next_status, mut next_summary, mut next_flush) =
+        (started, started + summary_period, started + flush_period);
+    let mut last_tick: Option<Instant> = None;
+    let mut reject_log = RejectLog::new(REJECT_LOG_PERIOD);
+    let rest_u = config.recognizer.field.h as f32;
+    let rest_field = vec![rest_u; grid.cells()];
+    let field_person = config.daemon.field_person_id;
+    let mut publish_errors = 0u64;
+
+    tracing::info!(
+        prefix = services.prefix(),
+        rate_hz = config.daemon.rate_hz,
+        field_rate_hz = config.daemon.field_rate_hz,
+        record = ?recorder.as_ref().and_then(|r| r.path()).map(|p| p.display().to_string()),
+        "orr-daemon running"
+    );
+
+    let outcome = loop {
+        let mut tick_due = false;
+        let result = waitset.wait_and_process_once(|id| {
+            if id.has_event_from(&tick_guard) {
+                tick_due = true;
+            }
+            CallbackProgression::Continue
+        });
+        // Drain every listener on every wake-up: an undrained one wakes the WaitSet again at once.
+        for listener in [&cue_listener, &object_listener] {
+            if let Err(e) = listener.try_wait(|_| {}) {
+                tracing::warn!("listener error: {e:?}");
+            }
+        }
+        // Objects first: a cue refers to the scene it was made in.
+        loop {
+            match object_sub.receive() {
+                Ok(Some(sample)) => {
+                    let list: ObjectList = *sample;
+                    drop(sample);
+                    let recv_ns = realtime_ns();
+                    let outcome = pipeline.on_objects(&list, recv_ns);
+                    if let Err(r) = &outcome {
+                        reject_log.warn(r.reason, &r.detail);
+                    }
+                    record(&mut recorder, |rec| rec.objects(&list, recv_ns, &outcome));
+                }
+                Ok(None) => break,
+                Err(e) => {
+                    tracing::warn!("receiving object lists failed: {e:?}");
+                    break;
+                }
+            }
+        }
+        loop {
+            match cue_sub.receive() {
+                Ok(Some(sample)) => {
+                    let cue: Cue = *sample;
+                    drop(sample);
+                    let recv_ns = realtime_ns();
+                    let outcome = pipeline.on_cue(&cue, recv_ns);
+                    if let Err(r) = &outcome {
+                        reject_log.warn(r.reason, &r.detail);
+                    }
+                    record(&mut recorder, |rec| rec.cue(&cue, recv_ns, &outcome));
+                }
+                Ok(None) => break,
+                Err(e) => {
+                    tracing::warn!("receiving cues failed: {e:?}");
+                    break;
+                }
+            }
+        }
+
+        if tick_due {
+            let mono = Instant::now();
+            if last_tick.is_some_and(|t| mono.duration_since(t) > period.mul_f64(1.5)) {
+                pipeline.status_mut().tick_overruns += 1;
+            }
+            last_tick = Some(mono);
+            let (now_ns, refs) = pipeline.tick(realtime_ns());
+            let refs: Vec<Referent> = refs.to_vec();
+            let tick = pipeline.tick_count();
+            for r in &refs {
+                match referent_pub.send_copy(*r) {
+                    Ok(_) => pipeline.status_mut().referents_published += 1,
+                    Err(e) => {
+                        publish_errors += 1;
+                        tracing::debug!("publishing a referent failed: {e:?}");
+                    }
+                }
+            }
+            if recorder.is_some() {
+                let labelled: Vec<(Referent, Option<String>)> = refs
+                    .iter()
+                    .map(|r| (*r, r.object().and_then(|id| pipeline.label(id)).map(str::to_owned)))
+                    .collect();
+                record(&mut recorder, |rec| rec.tick(tick, now_ns, &labelled));
+            }
+            if field_every.is_some_and(|k| tick % k == 0) {
+                let values = pipeline.recognizer().field(field_person).map_or(rest_field.as_slice(), |f| f.u());
+                let info = FieldInfo {
+                    stamp_ns: now_ns,
+                    tick,
+                    rows: grid.rows as u32,
+                    cols: grid.cols as u32,
+                    cell_size_m: grid.cell_size_m,
+                    origin_x_m: 0.0,
+                    origin_y_m: 0.0,
+                };
+                let sent = field_pub.loan_slice_uninit(values.len()).map(|mut sample| {
+                    *sample.user_header_mut() = info;
+                    sample.write_from_fn(|i| values[i])
+                });
+                let visuals = recorder
+                    .is_some()
+                    .then(|| (foxglove::grid(now_ns, geometry, values), scene(&pipeline, &refs, now_ns)));
+                match sent.map(|s| s.send()) {
+                    Ok(Ok(_)) => pipeline.status_mut().fields_published += 1,
+                    other => {
+                        publish_errors += 1;
+                        tracing::debug!("publishing the field failed: {other:?}");
+                    }
+                }
+                if let Some((grid_json, scene_json)) = visuals {
+                    record(&mut recorder, |rec| rec.visuals(now_ns, &grid_json, &scene_json));
+                }
+            }
+        }
+
+        let mono = Instant::now();
+        if mono >= next_status {
+            next_status = mono + status_period;
+            let s = {
+                let s = pipeline.status_mut();
+                s.stamp_ns = realtime_ns();
+                s.uptime_ns = u64::try_from(started.elapsed().as_nanos()).unwrap_or(u64::MAX);
+                *s
+            };
+            if let Err(e) = status_pub.send_copy(s) {
+                tracing::debug!("publishing the status failed: {e:?}");
+            }
+            record(&mut recorder, |rec| rec.status(&s));
+        }
+        if mono >= next_flush {
+            next_flush = mono + flush_period;
+            record(&mut recorder, |rec| rec.flush_and_rotate());
+        }
+        if mono >= next_summary {
+            next_summary = mono + summary_period;
+            let s = pipeline.status();
+            tracing::info!(
+                ticks = s.ticks,
+                cues = s.received_cues,
+                objects = s.received_objects,
+                rejected = s.rejected_total,
+                persons = pipeline.recognizer().persons().count(),
+                overruns = s.tick_overruns,
+                publish_errors,
+                "summary"
+            );
+        }
+
+        match result {
+            // iceoryx2 reports a signal that interrupted the wait as `Interrupt`, whichever it was.
+            Ok(WaitSetRunResult::TerminationRequest | WaitSetRunResult::Interrupt) => break Ok(()),
+            Ok(_) => {}
+            Err(e) => break Err(anyhow::anyhow!("the WaitSet failed: {e:?}")),
+        }
+    };
+    let finished = recorder.map(Recorder::finish).transpose();
+    let s = pipeline.status();
+    match &outcome {
+        Ok(()) => tracing::info!(
+            ticks = s.ticks,
+            cues = s.received_cues,
+            rejected = s.rejected_total,
+            referents = s.referents_published,
+            "orr-daemon stopped on SIGTERM or SIGINT"
+        ),
+        Err(e) => tracing::error!("{e:#}"),
+    }
+    finished.context("finishing the recording")?;
+    outcome
+}
+
+/// Runs one recording step; a write error stops the recording (with a log line), never the service.
+fn record(recorder: &mut Option<Recorder>, step: impl FnOnce(&mut Recorder) -> anyhow::Result<()>) {
+    if let Some(Err(e)) = recorder.as_mut().map(step) {
+        tracing::error!("recording stopped after a write error: {e:#}");
+        *recorder = None;
+    }
+}
+
+fn scene(pipeline: &Pipeline, refs: &[Referent], now_ns: i64) -> serde_json::Value {
+    let objects: Vec<SceneObject> = pipeline
+        .recognizer()
+        .objects()
+        .map(|o| SceneObject {
+            id: o.id,
+            x_m: o.x_m,
+            y_m: o.y_m,
+            radius_m: o.radius_m,
+            label: o.label.clone(),
+            recognized: refs.iter().any(|r| r.state == STATE_RECOGNIZED && r.object() == Some(o.id)),
+        })
+        .collect();
+    let cues: Vec<CueView> = pipeline.cue_views().copied().collect();
+    foxglove::scene(now_ns, &objects, &cues)
+}

@@ -1,0 +1,296 @@
+//! Helpers for the end-to-end tests: start the real `orr-daemon` binary on a unique service prefix, talk to
+//! it through real iceoryx2 ports, stop it with SIGTERM.
+//!
+//! The binary is `target/<profile>/orr-daemon` next to the test executable's `deps/` folder (build it with
+//! `cargo build --bins` first), or `$ORR_DAEMON_BIN`.
+
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, ExitStatus, Output, Stdio};
+use std::time::{Duration, Instant, SystemTime, UNIX_EPOCH};
+
+use iceoryx2::port::notifier::Notifier;
+use iceoryx2::port::publisher::Publisher;
+use iceoryx2::port::subscriber::Subscriber;
+use iceoryx2::prelude::*;
+use orr_msgs::{
+    CUES_SETTINGS, Cue, INPUT_EVENT_SETTINGS, OBJECTS_SETTINGS, ObjectList, REFERENTS_SETTINGS, Referent,
+    STATUS_SETTINGS, Services, Status,
+};
+use serde_json::Value;
+
+/// Generous timeout for anything the tests wait for.
+pub const TIMEOUT: Duration = Duration::from_secs(20);
+
+/// The workspace root.
+pub fn workspace_root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+/// The daemon binary: `$ORR_DAEMON_BIN`, else `orr-daemon` in the profile folder of the running test.
+///
+/// # Panics
+/// If it does not exist (with a hint to run `cargo build --bins`).
+pub fn daemon_bin() -> PathBuf {
+    if let Some(bin) = std::env::var_os("ORR_DAEMON_BIN") {
+        return PathBuf::from(bin);
+    }
+    let exe = std::env::current_exe().expect("the test executable's path");
+    // target/<profile>/deps/e2e-<hash> -> target/<profile>/orr-daemon
+    let profile_dir = exe.parent().and_then(Path::parent).expect("target/<profile>");
+    let bin = profile_dir.join("orr-daemon");
+    assert!(bin.exists(), "{} is missing: run `cargo build --bins` before `cargo test`", bin.display());
+    bin
+}
+
+/// A service prefix unique to this test and process.
+pub fn unique_prefix(name: &str) -> String {
+    format!("orr-test-{name}-{}", std::process::id())
+}
+
+/// `CLOCK_REALTIME` in ns.
+pub fn now_ns() -> i64 {
+    SystemTime::now().duration_since(UNIX_EPOCH).map(|d| d.as_nanos() as i64).unwrap_or(0)
+}
+
+/// Runs `orr-daemon ARGS` to completion.
+pub fn run_cli(args: &[&str]) -> Output {
+    Command::new(daemon_bin()).args(args).output().expect("running orr-daemon")
+}
+
+/// A running daemon; SIGTERMed and waited for on drop.
+#[derive(Debug)]
+pub struct Daemon {
+    child: Option<Child>,
+    /// Its service prefix.
+    pub prefix: String,
+    /// Where its stderr goes.
+    pub log: PathBuf,
+}
+
+impl Daemon {
+    /// Starts `orr-daemon run --service-prefix PREFIX EXTRA...`, logging to `<log_dir>/<prefix>.log`.
+    pub fn start(prefix: &str, extra: &[&str], log_dir: &Path) -> Self {
+        std::fs::create_dir_all(log_dir).expect("log dir");
+        let log = log_dir.join(format!("{prefix}.log"));
+        let stderr = std::fs::File::create(&log).expect("log file");
+        let child = Command::new(daemon_bin())
+            .args(["run", "--service-prefix", prefix])
+            .args(extra)
+            .env("RUST_LOG", "info")
+            .stdout(Stdio::null())
+            .stderr(stderr)
+            .spawn()
+            .expect("starting orr-daemon");
+        Self { child: Some(child), prefix: prefix.to_owned(), log }
+    }
+
+    /// The log so far.
+    pub fn log_text(&self) -> String {
+        std::fs::read_to_string(&self.log).unwrap_or_default()
+    }
+
+    /// Sends SIGTERM and waits for the exit (SIGKILL after [`TIMEOUT`]).
+    pub fn terminate(&mut self) -> ExitStatus {
+        let mut child = self.child.take().expect("a running daemon");
+        let pid = libc::pid_t::try_from(child.id()).expect("pid");
+        // SAFETY: kill(2) on our own child.
+        unsafe {
+            libc::kill(pid, libc::SIGTERM);
+        }
+        let deadline = Instant::now() + TIMEOUT;
+        loop {
+            if let Some(status) = child.try_wait().expect("waiting for the daemon") {
+                return status;
+            }
+            if Instant::now() > deadline {
+                let _ = child.kill();
+                let status = child.wait().expect("waiting for the killed daemon");
+                panic!("the daemon did not stop within {TIMEOUT:?} of SIGTERM ({status})");
+            }
+            std::thread::sleep(Duration::from_millis(20));
+        }
+    }
+}
+
+impl Daemon {
+    /// Kills it with SIGKILL (no chance to clean up) and waits.
+    pub fn kill(&mut self) {
+        let mut child = self.child.take().expect("a running daemon");
+        child.kill().expect("SIGKILL");
+        child.wait().expect("waiting for the killed daemon");
+    }
+}
+
+impl Drop for Daemon {
+    fn drop(&mut self) {
+        if self.child.is_some() {
+            self.terminate();
+        }
+    }
+}
+
+/// A perception process and a behaviour process in one: publishes objects and cues, reads referents and status.
+pub struct Peer {
+    /// Object lists.
+    pub objects: Publisher<ipc::Service, ObjectList, ()>,
+    objects_notifier: Notifier<ipc::Service>,
+    /// Cues.
+    pub cues: Publisher<ipc::Service, Cue, ()>,
+    cues_notifier: Notifier<ipc::Service>,
+    /// Referents.
+    pub referents: Subscriber<ipc::Service, Referent, ()>,
+    /// Status.
+    pub status: Subscriber<ipc::Service, Status, ()>,
+    /// The node (dropped last).
+    pub node: Node<ipc::Service>,
+}
+
+impl std::fmt::Debug for Peer {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Peer").finish_non_exhaustive()
+    }
+}
+
+impl Peer {
+    /// Opens (or creates) every service under `prefix` with the contract's settings.
+    pub fn new(prefix: &str) -> Self {
+        iceoryx2::prelude::set_log_level_from_env_or(iceoryx2::prelude::LogLevel::Error);
+        let services = Services::new(prefix).expect("prefix");
+        let node = NodeBuilder::new().create::<ipc::Service>().expect("node");
+        let name = |s: &str| ServiceName::new(s).expect("service name");
+        let cues_name = name(services.cues());
+        let objects_name = name(services.objects());
+        let cues = CUES_SETTINGS
+            .apply(node.service_builder(&cues_name).publish_subscribe::<Cue>())
+            .open_or_create()
+            .expect("cues");
+        let cues_event =
+            INPUT_EVENT_SETTINGS.apply(node.service_builder(&cues_name).event()).open_or_create().expect("cues event");
+        let objects = OBJECTS_SETTINGS
+            .apply(node.service_builder(&objects_name).publish_subscribe::<ObjectList>())
+            .open_or_create()
+            .expect("objects");
+        let objects_event = INPUT_EVENT_SETTINGS
+            .apply(node.service_builder(&objects_name).event())
+            .open_or_create()
+            .expect("objects event");
+        let referents = REFERENTS_SETTINGS
+            .apply(node.service_builder(&name(services.referents())).publish_subscribe::<Referent>())
+            .open_or_create()
+            .expect("referents");
+        let status = STATUS_SETTINGS
+            .apply(node.service_builder(&name(services.status())).publish_subscribe::<Status>())
+            .open_or_create()
+            .expect("status");
+        Self {
+            objects: objects.publisher_builder().create().expect("object publisher"),
+            objects_notifier: objects_event.notifier_builder().create().expect("object notifier"),
+            cues: cues.publisher_builder().create().expect("cue publisher"),
+            cues_notifier: cues_event.notifier_builder().create().expect("cue notifier"),
+            referents: referents.subscriber_builder().create().expect("referent subscriber"),
+            status: status.subscriber_builder().create().expect("status subscriber"),
+            node,
+        }
+    }
+
+    /// Sends an object list and notifies.
+    pub fn send_objects(&self, list: ObjectList) {
+        self.objects.send_copy(list).expect("send objects");
+        self.objects_notifier.notify().expect("notify objects");
+    }
+
+    /// Sends a cue and notifies.
+    pub fn send_cue(&self, cue: Cue) {
+        self.cues.send_copy(cue).expect("send cue");
+        self.cues_notifier.notify().expect("notify cues");
+    }
+
+    /// The latest status sample, waiting for one up to `timeout`.
+    pub fn wait_status(&self, timeout: Duration, mut accept: impl FnMut(&Status) -> bool) -> Option<Status> {
+        let deadline = Instant::now() + timeout;
+        while Instant::now() < deadline {
+            while let Ok(Some(s)) = self.status.receive() {
+                if accept(&s) {
+                    return Some(*s);
+                }
+            }
+            std::thread::sleep(Duration::from_millis(20));
+        }
+        None
+    }
+
+    /// Waits until the daemon publishes its status (its services and ports exist then).
+    ///
+    /// # Panics
+    /// After [`TIMEOUT`], with the daemon's log.
+    pub fn wait_ready(&self, daemon: &Daemon) {
+        if self.wait_status(TIMEOUT, |_| true).is_none() {
+            panic!("the daemon did not publish its status within {TIMEOUT:?}; its log:\n{}", daemon.log_text());
+        }
+    }
+
+    /// Sends `make_cue(now_ns)` every 50 ms until a referent satisfies `done`, or `timeout`; returns every
+    /// referent received.
+    pub fn drive_until(
+        &self,
+        timeout: Duration,
+        mut make_cue: impl FnMut(i64) -> Option<Cue>,
+        mut done: impl FnMut(&Referent) -> bool,
+    ) -> (bool, Vec<Referent>) {
+        let deadline = Instant::now() + timeout;
+        let mut seen = Vec::new();
+        while Instant::now() < deadline {
+            if let Some(cue) = make_cue(now_ns()) {
+                self.send_cue(cue);
+            }
+            std::thread::sleep(Duration::from_millis(50));
+            while let Ok(Some(r)) = self.referents.receive() {
+                seen.push(*r);
+                if done(&r) {
+                    return (true, seen);
+                }
+            }
+        }
+        (false, seen)
+    }
+}
+
+/// The first place where `actual` differs from `expected`: objects on `expected`'s keys, arrays element by
+/// element.
+pub fn first_mismatch(path: &str, expected: &Value, actual: &Value) -> Option<String> {
+    match (expected, actual) {
+        (Value::Object(e), Value::Object(a)) => e.iter().find_map(|(key, ev)| match a.get(key) {
+            Some(av) => first_mismatch(&format!("{path}.{key}"), ev, av),
+            None => Some(format!("{path}.{key}: missing (expected {ev})")),
+        }),
+        (Value::Array(e), Value::Array(a)) => {
+            let found =
+                e.iter().zip(a).enumerate().find_map(|(i, (ev, av))| first_mismatch(&format!("{path}[{i}]"), ev, av));
+            found.or_else(|| {
+                (e.len() != a.len()).then(|| format!("{path}: {} elements expected, {} found", e.len(), a.len()))
+            })
+        }
+        (e, a) if e == a => None,
+        (e, a) => Some(format!("{path}: expected {e}, found {a}")),
+    }
+}
+
+/// The Python interpreter for the wheel tests: `$ORR_PYTHON`, else `<workspace>/.venv/bin/python`; `Err` with
+/// the reason to skip when it is missing or lacks the `iceoryx2` module.
+pub fn python_with_iceoryx2() -> Result<PathBuf, String> {
+    let python =
+        std::env::var_os("ORR_PYTHON").map(PathBuf::from).unwrap_or_else(|| workspace_root().join(".venv/bin/python"));
+    if !python.exists() {
+        return Err(format!(
+            "{} does not exist (set ORR_PYTHON or create the venv with iceoryx2==0.10.0)",
+            python.display()
+        ));
+    }
+    match Command::new(&python).args(["-c", "import iceoryx2"]).output() {
+        Ok(o) if o.status.success() => Ok(python),
+        Ok(o) => {
+            Err(format!("{} has no iceoryx2 module: {}", python.display(), String::from_utf8_lossy(&o.stderr).trim()))
+        }
+        Err(e) => Err(format!("cannot run {}: {e}", python.display())),
+    }
+}
