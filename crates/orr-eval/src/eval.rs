@@ -1,0 +1,242 @@
+//! Running methods on simulated trials and aggregating the outcomes per method and condition.
+
+use indicatif::ProgressBar;
+use orr_core::ConfigError;
+use orr_sim::{Condition, GestureModality, PersonParams, SimError, Sparsity, Trial, conditions, trial_seed};
+use rayon::prelude::*;
+
+use crate::metrics::{Outcome, Z95, bootstrap_ci, mean, quantile, score, wilson};
+use crate::{MethodSpec, trial_inputs};
+
+/// The recogniser tick, seconds: the paper's dt (Table I). Every method ticks at this rate.
+pub const TICK_SECS: f64 = 0.1;
+
+/// Bootstrap resamples per interval.
+pub const BOOTSTRAP_RESAMPLES: usize = 1000;
+
+/// Seed of the bootstrap streams (each method and condition gets its own stream from it).
+pub const BOOTSTRAP_SEED: u64 = 0x0ba5_eba1;
+
+/// The paper's Table II success rates in percent, groups A and B, in [`conditions`] order.
+pub const PAPER_TABLE_II: [(f64, f64); 4] = [(93.33, 100.0), (20.0, 50.0), (86.67, 100.0), (66.67, 41.67)];
+
+/// What can stop an evaluation.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum EvalError {
+    /// A method could not be built.
+    #[error("method {method}: {source}")]
+    Method {
+        /// The method's name.
+        method: String,
+        /// Why.
+        source: ConfigError,
+    },
+    /// The simulator refused its parameters.
+    #[error("simulator: {0}")]
+    Sim(#[from] SimError),
+}
+
+/// `high / pointing+gazing` and so on.
+pub fn condition_label(c: &Condition) -> String {
+    let s = match c.sparsity {
+        Sparsity::High => "high",
+        Sparsity::Low => "low",
+    };
+    let m = match c.modality {
+        GestureModality::PointingAndGazing => "pointing+gazing",
+        GestureModality::Gazing => "gazing",
+    };
+    format!("{s} / {m}")
+}
+
+/// A decision timeline: `(tick time in ns, recognised object)` in increasing time.
+pub type Timeline = Vec<(i64, Option<u32>)>;
+
+/// One method on one trial: its timeline and the outcome of each reference.
+pub type MethodRun = (Timeline, Vec<Outcome>);
+
+/// Runs every method on one trial and scores each of its references.
+///
+/// Ticks come every [`TICK_SECS`] from `TICK_SECS` to the trial's end; before each tick every method observes the
+/// cues stamped at or before it. Returns one timeline and one outcome list per method.
+///
+/// # Errors
+/// [`EvalError::Method`] if a method cannot be built.
+pub fn run_trial(trial: &Trial, methods: &[MethodSpec]) -> Result<Vec<MethodRun>, EvalError> {
+    let (cues, objects) = trial_inputs(trial);
+    let tick_ns = (TICK_SECS * 1e9).round() as i64;
+    let ticks = trial.duration_ns / tick_ns;
+    methods
+        .iter()
+        .map(|spec| {
+            let mut m = spec.build(&objects).map_err(|source| EvalError::Method { method: spec.name(), source })?;
+            let mut next = 0;
+            let mut timeline = Vec::with_capacity(ticks as usize);
+            for k in 1..=ticks {
+                let now = k * tick_ns;
+                while let Some(c) = cues.get(next).filter(|c| c.stamp_ns <= now) {
+                    m.observe(c);
+                    next += 1;
+                }
+                timeline.push((now, m.tick(now)));
+            }
+            let outcomes =
+                trial.references.iter().map(|r| score(&timeline, r.object_id, r.start_ns, r.end_ns)).collect();
+            Ok((timeline, outcomes))
+        })
+        .collect()
+}
+
+/// A success count with its 95 % Wilson interval.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Rate {
+    /// Successes.
+    pub k: usize,
+    /// Trials.
+    pub n: usize,
+    /// `k / n` (0 for `n = 0`).
+    pub p: f64,
+    /// Wilson lower bound.
+    pub lo: f64,
+    /// Wilson upper bound.
+    pub hi: f64,
+}
+
+impl Rate {
+    /// `k` of `n` with its Wilson interval.
+    pub fn new(k: usize, n: usize) -> Self {
+        let (lo, hi) = wilson(k, n, Z95);
+        Self { k, n, p: if n == 0 { 0.0 } else { k as f64 / n as f64 }, lo, hi }
+    }
+}
+
+/// A statistic with its bootstrap 95 % interval.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Estimate {
+    /// The statistic on the whole sample.
+    pub value: f64,
+    /// Bootstrap lower bound.
+    pub lo: f64,
+    /// Bootstrap upper bound.
+    pub hi: f64,
+}
+
+fn estimate(values: &[f64], stat: impl Fn(&[f64]) -> Option<f64> + Copy, seed: u64) -> Option<Estimate> {
+    let value = stat(values)?;
+    let (lo, hi) = bootstrap_ci(values, stat, BOOTSTRAP_RESAMPLES, seed)?;
+    Some(Estimate { value, lo, hi })
+}
+
+/// All outcomes of one method in one condition, and their aggregates.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Cell {
+    /// Method name.
+    pub method: String,
+    /// The condition.
+    pub condition: Condition,
+    /// Index of the condition in [`conditions`].
+    pub condition_index: usize,
+    /// Success at the end of the hold.
+    pub success: Rate,
+    /// First recognised object correct (the paper's robot acts on it).
+    pub first_correct: Rate,
+    /// The referenced object was recognised at some point during the reference.
+    pub recognised: Rate,
+    /// Times to recognition of the references that were recognised, seconds, in trial order.
+    pub ttr_secs: Vec<f64>,
+    /// Median time to recognition (recognised references only).
+    pub ttr_median: Option<Estimate>,
+    /// 90th percentile of time to recognition (recognised references only).
+    pub ttr_p90: Option<Estimate>,
+    /// Wrong switches per reference, in trial order.
+    pub wrong_switches: Vec<f64>,
+    /// Mean wrong switches per reference.
+    pub wrong_switches_mean: Option<Estimate>,
+}
+
+impl Cell {
+    fn new(method: String, condition_index: usize, outcomes: &[Outcome], seed: u64) -> Self {
+        let n = outcomes.len();
+        let count = |f: fn(&Outcome) -> bool| outcomes.iter().filter(|o| f(o)).count();
+        let ttr_secs: Vec<f64> = outcomes.iter().filter_map(|o| o.time_to_recognition_secs).collect();
+        let wrong_switches: Vec<f64> = outcomes.iter().map(|o| f64::from(o.wrong_switches)).collect();
+        Self {
+            method,
+            condition: conditions()[condition_index % 4],
+            condition_index,
+            success: Rate::new(count(|o| o.success), n),
+            first_correct: Rate::new(count(|o| o.first_correct), n),
+            recognised: Rate::new(ttr_secs.len(), n),
+            ttr_median: estimate(&ttr_secs, |v| quantile(v, 0.5), seed),
+            ttr_p90: estimate(&ttr_secs, |v| quantile(v, 0.9), seed.wrapping_add(1)),
+            wrong_switches_mean: estimate(&wrong_switches, mean, seed.wrapping_add(2)),
+            ttr_secs,
+            wrong_switches,
+        }
+    }
+}
+
+/// The result of evaluating methods on the four conditions.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Evaluation {
+    /// Trials per condition.
+    pub trials: usize,
+    /// The run's seed.
+    pub seed: u64,
+    /// Method names, in the order given.
+    pub methods: Vec<String>,
+    /// Cells by method, then condition (`cells[m * 4 + c]`).
+    pub cells: Vec<Cell>,
+}
+
+impl Evaluation {
+    /// The cell of method `m` and condition `c` (indices).
+    pub fn cell(&self, m: usize, c: usize) -> Option<&Cell> {
+        self.cells.get(m * 4 + c)
+    }
+}
+
+/// Simulates `trials` trials per condition with `person` (trial i seeded `trial_seed(seed, i)`, as
+/// [`orr_sim::trials_with`]) and runs every method on each, in parallel across trials.
+///
+/// The result does not depend on the number of threads: each trial is independent and the outcomes are gathered in
+/// trial order. `progress` advances by one per trial and condition.
+///
+/// # Errors
+/// [`EvalError::Sim`] for invalid person parameters, [`EvalError::Method`] for a method that cannot be built.
+pub fn evaluate(
+    person: &PersonParams,
+    methods: &[MethodSpec],
+    trials: usize,
+    seed: u64,
+    progress: &ProgressBar,
+) -> Result<Evaluation, EvalError> {
+    person.validate()?;
+    let conds = conditions();
+    let tasks: Vec<(usize, usize)> = (0..conds.len()).flat_map(|c| (0..trials).map(move |i| (c, i))).collect();
+    let results: Vec<Vec<Option<Outcome>>> = tasks
+        .par_iter()
+        .map(|&(c, i)| {
+            let trial = conds[c].trial_spec(person, trial_seed(seed, i as u64)).run()?;
+            let out = run_trial(&trial, methods)?;
+            progress.inc(1);
+            // A trial of a condition holds one reference.
+            Ok(out.into_iter().map(|(_, o)| o.first().copied()).collect())
+        })
+        .collect::<Result<_, EvalError>>()?;
+    let mut cells = Vec::with_capacity(methods.len() * conds.len());
+    for (m, spec) in methods.iter().enumerate() {
+        for c in 0..conds.len() {
+            let outcomes: Vec<Outcome> = tasks
+                .iter()
+                .zip(&results)
+                .filter(|((tc, _), _)| *tc == c)
+                .filter_map(|(_, r)| r.get(m).copied().flatten())
+                .collect();
+            let cell_seed = BOOTSTRAP_SEED ^ ((m as u64) << 8 | c as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+            cells.push(Cell::new(spec.name(), c, &outcomes, cell_seed));
+        }
+    }
+    Ok(Evaluation { trials, seed, methods: methods.iter().map(MethodSpec::name).collect(), cells })
+}

@@ -1,0 +1,37 @@
+//! `orr-eval`: the paper's experiment (Table II) in simulation, the field against the baselines a user would try.
+//!
+//! Trials come from `orr-sim`'s calibrated person; every method sees the same cue stream ([`EvalCue`]: the rays that
+//! meet the table) and ticks at the paper's 0.1 s. A [`Method`] is cue in, tick, decision out. [`evaluate`] runs
+//! methods on the four conditions in parallel (deterministic whatever the thread count) and aggregates
+//! [`metrics`] with confidence intervals; [`sweep()`] varies the field's parameters and the noise level; the
+//! `report` and `plot` modules write the Markdown table, CSV and PNG files. Definitions: docs/EVALUATION.md.
+//!
+//! ```
+//! use orr_eval::{MethodSpec, evaluate, presets};
+//! use orr_sim::PersonParams;
+//!
+//! let methods = presets::compared_methods();
+//! let eval = evaluate(&PersonParams::default(), &methods, 2, 7, &indicatif::ProgressBar::hidden())?;
+//! assert_eq!(eval.cells.len(), methods.len() * 4);
+//! # Ok::<(), orr_eval::EvalError>(())
+//! ```
+
+mod cues;
+mod eval;
+mod method;
+pub mod metrics;
+pub mod plot;
+pub mod presets;
+pub mod report;
+mod sweep;
+
+pub use cues::{EvalCue, modality_index, scene_objects, table_cues, trial_inputs};
+pub use eval::{
+    BOOTSTRAP_RESAMPLES, BOOTSTRAP_SEED, Cell, Estimate, EvalError, Evaluation, MethodRun, PAPER_TABLE_II, Rate,
+    TICK_SECS, Timeline, condition_label, evaluate, run_trial,
+};
+pub use method::{
+    Angle, BaselineConfig, Bayes, BayesConfig, Debounce, FieldMethod, Method, MethodSpec, Nearest, Vote, VoteConfig,
+    nearest_object, ray_angle_rad,
+};
+pub use sweep::{NOISE_SCALES, Variant, field_variants, person_variants, sweep, sweep_tasks};

@@ -1,0 +1,104 @@
+//! `orr-eval run` / `orr-eval sweep`: see docs/EVALUATION.md.
+
+mod cli;
+
+use std::path::Path;
+use std::time::Instant;
+
+use anyhow::{Context, Result};
+use clap::Parser;
+use indicatif::{ProgressBar, ProgressStyle};
+use orr_eval::{evaluate, plot, presets, report, sweep, sweep_tasks};
+use orr_sim::PersonParams;
+
+use crate::cli::{Cli, Command, RunArgs};
+
+fn main() -> Result<()> {
+    let cli = Cli::parse();
+    match cli.command {
+        Command::Run(args) => run(&args),
+        Command::Sweep(args) => run_sweep(&args),
+    }
+}
+
+fn progress(total: u64, what: &str) -> ProgressBar {
+    let bar = ProgressBar::new(total);
+    if let Ok(style) =
+        ProgressStyle::with_template("{msg} [{elapsed_precise}] {wide_bar} {pos}/{len} trials (eta {eta})")
+    {
+        bar.set_style(style);
+    }
+    bar.set_message(what.to_owned());
+    bar
+}
+
+fn write(out: &Path, name: &str, text: &str) -> Result<()> {
+    let path = out.join(name);
+    std::fs::write(&path, text).with_context(|| format!("writing {}", path.display()))
+}
+
+fn plot_to(out: &Path, name: &str, f: impl FnOnce(&Path) -> Result<(), plot::PlotError>) -> Result<()> {
+    let path = out.join(name);
+    f(&path).map_err(|e| anyhow::anyhow!("plotting {}: {e}", path.display()))
+}
+
+fn run(args: &RunArgs) -> Result<()> {
+    let trials = args.trials.unwrap_or(1000);
+    let seed = args.seed.unwrap_or(1);
+    std::fs::create_dir_all(&args.out).with_context(|| format!("creating {}", args.out.display()))?;
+    let methods = presets::compared_methods();
+    let start = Instant::now();
+    let bar = progress((trials * 4) as u64, "run");
+    let eval = evaluate(&PersonParams::default(), &methods, trials, seed, &bar)?;
+    bar.finish_and_clear();
+    let secs = start.elapsed().as_secs_f64();
+    let command = format!("cargo run --release -p orr-eval -- run --trials {trials} --seed {seed}");
+    let tables = format!(
+        "Success rate at the end of the hold, % [95 % Wilson CI], {trials} trials per condition, seed {seed}:\n\n{}\n\
+         All metrics [95 % CI: Wilson for rates, bootstrap of {} resamples for the rest]:\n\n{}",
+        report::success_table(&eval),
+        orr_eval::BOOTSTRAP_RESAMPLES,
+        report::detail_table(&eval),
+    );
+    println!("{tables}");
+    write(&args.out, "table.md", &format!("<!-- {command} -->\n\n{tables}"))?;
+    write(&args.out, "summary.csv", &report::summary_csv(&eval))?;
+    write(&args.out, "ttr.csv", &report::ttr_csv(&eval))?;
+    if !args.no_plots {
+        plot_to(&args.out, "success.png", |p| plot::success_bars(&eval, p))?;
+        plot_to(&args.out, "ttr.png", |p| plot::ttr_cdf(&eval, p))?;
+    }
+    eprintln!(
+        "{} trials x {} methods in {secs:.1} s on {} threads; files in {}",
+        trials * 4,
+        methods.len(),
+        rayon::current_num_threads(),
+        args.out.display()
+    );
+    Ok(())
+}
+
+fn run_sweep(args: &RunArgs) -> Result<()> {
+    let trials = args.trials.unwrap_or(200);
+    let seed = args.seed.unwrap_or(2);
+    std::fs::create_dir_all(&args.out).with_context(|| format!("creating {}", args.out.display()))?;
+    let start = Instant::now();
+    let bar = progress(sweep_tasks(trials), "sweep");
+    let variants = sweep(trials, seed, &bar)?;
+    bar.finish_and_clear();
+    let secs = start.elapsed().as_secs_f64();
+    let command = format!("cargo run --release -p orr-eval -- sweep --trials {trials} --seed {seed}");
+    let table = format!(
+        "Sensitivity sweep, success % at the end of the hold, {trials} trials per condition, seed {seed}:\n\n{}",
+        report::sweep_table(&variants)
+    );
+    println!("{table}");
+    write(&args.out, "sweep.md", &format!("<!-- {command} -->\n\n{table}"))?;
+    write(&args.out, "sweep.csv", &report::sweep_csv(&variants))?;
+    if !args.no_plots {
+        plot_to(&args.out, "sweep.png", |p| plot::sweep_bars(&variants, p))?;
+        plot_to(&args.out, "noise.png", |p| plot::noise_lines(&variants, p))?;
+    }
+    eprintln!("sweep in {secs:.1} s on {} threads; files in {}", rayon::current_num_threads(), args.out.display());
+    Ok(())
+}

@@ -1,0 +1,488 @@
+//! The methods compared: the field and the baselines a user would try instead, behind one trait.
+
+use std::collections::VecDeque;
+
+use orr_core::{ConfigError, Cue, GAZE, Object, POINTING, Ray, Recognizer, RecognizerConfig};
+
+use crate::EvalCue;
+
+/// A recogniser under evaluation: cues in, a tick, the current decision out.
+///
+/// Implementations are pure and deterministic: the same calls give the same decisions. The evaluation calls
+/// [`Method::observe`] for every cue stamped at or before a tick's time, then [`Method::tick`] once per tick.
+pub trait Method {
+    /// Takes in one cue (stamps never decrease).
+    fn observe(&mut self, cue: &EvalCue);
+    /// Runs the tick at `now_ns` and returns the recognised object, if any.
+    fn tick(&mut self, now_ns: i64) -> Option<u32>;
+}
+
+/// The "recognised after `n` consecutive identical decisions" rule, as the field applies it to its own selections.
+///
+/// A candidate selected `n` ticks in a row becomes the recognised object; a tick without a candidate resets the
+/// streak but keeps the recognised object; when no cue is active at all, nothing is recognised.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Debounce {
+    n: u32,
+    candidate: Option<u32>,
+    streak: u32,
+    recognized: Option<u32>,
+}
+
+impl Debounce {
+    /// The rule with `n` (at least 1: `n = 0` acts as 1).
+    pub fn new(n: u32) -> Self {
+        Self { n: n.max(1), candidate: None, streak: 0, recognized: None }
+    }
+
+    /// Feeds one tick's candidate; `active` is false when the method has no live cue. Returns the recognised object.
+    pub fn update(&mut self, active: bool, candidate: Option<u32>) -> Option<u32> {
+        self.streak = match candidate {
+            None => 0,
+            Some(id) if self.candidate == Some(id) => self.streak.saturating_add(1),
+            Some(_) => 1,
+        };
+        self.candidate = candidate;
+        if !active {
+            self.recognized = None;
+        } else if self.streak >= self.n {
+            self.recognized = candidate;
+        }
+        self.recognized
+    }
+}
+
+/// Settings shared by the stateless baselines.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BaselineConfig {
+    /// Consecutive identical per-tick decisions before an object is recognised (the field's rule).
+    pub n_consecutive: u32,
+    /// A cue older than this no longer counts, seconds (the field's `cue_timeout_secs`).
+    pub cue_timeout_secs: f64,
+}
+
+impl Default for BaselineConfig {
+    /// The paper preset's rule: `n = 3`, cue timeout 1 s.
+    fn default() -> Self {
+        let paper = RecognizerConfig::paper();
+        Self { n_consecutive: paper.recognition.n_consecutive, cue_timeout_secs: paper.cue_timeout_secs }
+    }
+}
+
+/// Settings of the Bayes filter (an HMM over the objects).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BayesConfig {
+    /// Variance of a gaze hit around the object, square metres.
+    pub gaze_variance_m2: f64,
+    /// Variance of a pointing hit around the object, square metres.
+    pub pointing_variance_m2: f64,
+    /// Probability per tick that the referenced object changes (spread evenly over the others): the stickiness.
+    pub switch_per_tick: f64,
+    /// The MAP object is recognised once its posterior reaches this.
+    pub threshold: f64,
+    /// A cue older than this no longer counts, seconds; with no live cue the belief resets to uniform.
+    pub cue_timeout_secs: f64,
+}
+
+impl Default for BayesConfig {
+    /// The paper's variances (Table I), a 2 % switch chance per 0.1 s tick (mean dwell 5 s), threshold 0.9.
+    fn default() -> Self {
+        let paper = RecognizerConfig::paper();
+        Self {
+            gaze_variance_m2: paper.modalities[GAZE].variance_m2,
+            pointing_variance_m2: paper.modalities[POINTING].variance_m2,
+            switch_per_tick: 0.02,
+            threshold: 0.9,
+            cue_timeout_secs: paper.cue_timeout_secs,
+        }
+    }
+}
+
+/// Settings of the sliding-window majority vote.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct VoteConfig {
+    /// Cues stamped within this long before the tick vote, seconds.
+    pub window_secs: f64,
+    /// Consecutive identical winners before an object is recognised.
+    pub n_consecutive: u32,
+}
+
+impl Default for VoteConfig {
+    /// A 1 s window (the paper preset's cue timeout) and `n = 3`.
+    fn default() -> Self {
+        let paper = RecognizerConfig::paper();
+        Self { window_secs: paper.cue_timeout_secs, n_consecutive: paper.recognition.n_consecutive }
+    }
+}
+
+/// Which method, with its settings: a recipe that builds a fresh [`Method`] for each trial.
+#[derive(Debug, Clone, PartialEq)]
+pub enum MethodSpec {
+    /// The dynamic neural field (`orr-core`'s [`Recognizer`]) with a config.
+    Field {
+        /// Display name, e.g. `field (paper)`.
+        name: String,
+        /// The recogniser's config.
+        config: Box<RecognizerConfig>,
+    },
+    /// Nearest object to the latest hit point of any modality.
+    Nearest(BaselineConfig),
+    /// Smallest angle between the latest ray and each object (pointing when there is one, else gaze).
+    Angle(BaselineConfig),
+    /// Discrete Bayes filter over the objects, sticky transitions, both modalities fused with their variances.
+    Bayes(BayesConfig),
+    /// Majority vote of the nearest objects over a sliding window.
+    Vote(VoteConfig),
+}
+
+impl MethodSpec {
+    /// The field with this config under this name.
+    pub fn field(name: &str, config: RecognizerConfig) -> Self {
+        MethodSpec::Field { name: name.to_owned(), config: Box::new(config) }
+    }
+
+    /// The four baselines with their default settings.
+    pub fn baselines() -> Vec<MethodSpec> {
+        vec![
+            MethodSpec::Nearest(BaselineConfig::default()),
+            MethodSpec::Angle(BaselineConfig::default()),
+            MethodSpec::Bayes(BayesConfig::default()),
+            MethodSpec::Vote(VoteConfig::default()),
+        ]
+    }
+
+    /// Short display name.
+    pub fn name(&self) -> String {
+        match self {
+            MethodSpec::Field { name, .. } => name.clone(),
+            MethodSpec::Nearest(_) => "nearest hit".into(),
+            MethodSpec::Angle(_) => "smallest angle".into(),
+            MethodSpec::Bayes(_) => "Bayes filter".into(),
+            MethodSpec::Vote(_) => "majority vote".into(),
+        }
+    }
+
+    /// A fresh method for a trial with these objects, at time 0.
+    ///
+    /// # Errors
+    /// The recogniser's [`ConfigError`] for a field config that does not validate, or one naming `objects` when the
+    /// recogniser refuses an object.
+    pub fn build(&self, objects: &[Object]) -> Result<Box<dyn Method>, ConfigError> {
+        Ok(match self {
+            MethodSpec::Field { config, .. } => {
+                let mut rec = Recognizer::new((**config).clone())?;
+                rec.set_objects(objects)
+                    .map_err(|e| ConfigError::Invalid { key: "objects".into(), reason: e.to_string() })?;
+                Box::new(FieldMethod { rec })
+            }
+            MethodSpec::Nearest(c) => Box::new(Nearest::new(objects, *c)),
+            MethodSpec::Angle(c) => Box::new(Angle::new(objects, *c)),
+            MethodSpec::Bayes(c) => Box::new(Bayes::new(objects, *c)),
+            MethodSpec::Vote(c) => Box::new(Vote::new(objects, *c)),
+        })
+    }
+}
+
+fn secs_to_ns(secs: f64) -> i64 {
+    (secs * 1e9).round() as i64
+}
+
+/// The field: every cue goes to the recogniser as a table-frame ray; the decision is its recognised object.
+#[derive(Debug)]
+pub struct FieldMethod {
+    rec: Recognizer,
+}
+
+impl Method for FieldMethod {
+    fn observe(&mut self, cue: &EvalCue) {
+        // The evaluation hands over only rays that meet the table, so a refusal here is a cue the field ignores.
+        if let Ok(ray) = Ray::new(cue.origin, cue.direction) {
+            let _ = self.rec.observe(Cue::ray(cue.modality, ray).at(cue.stamp_ns));
+        }
+    }
+
+    fn tick(&mut self, now_ns: i64) -> Option<u32> {
+        self.rec.step_at(now_ns).ok()?.first()?.object_id
+    }
+}
+
+/// The latest cue of each modality, forgotten after a timeout.
+#[derive(Debug, Clone)]
+struct Latest {
+    timeout_ns: i64,
+    cues: [Option<EvalCue>; 2],
+}
+
+impl Latest {
+    fn new(timeout_secs: f64) -> Self {
+        Self { timeout_ns: secs_to_ns(timeout_secs), cues: [None; 2] }
+    }
+
+    fn observe(&mut self, cue: &EvalCue) {
+        if let Some(slot) = self.cues.get_mut(cue.modality) {
+            *slot = Some(*cue);
+        }
+    }
+
+    /// Drops stale cues; true if any cue is still live.
+    fn expire(&mut self, now_ns: i64) -> bool {
+        for slot in &mut self.cues {
+            if slot.is_some_and(|c| now_ns.saturating_sub(c.stamp_ns) > self.timeout_ns) {
+                *slot = None;
+            }
+        }
+        self.cues.iter().any(Option::is_some)
+    }
+
+    /// The newest live cue of any modality (pointing wins a tie).
+    fn newest(&self) -> Option<EvalCue> {
+        self.cues.iter().flatten().copied().fold(None, |best: Option<EvalCue>, c| match best {
+            Some(b) if b.stamp_ns > c.stamp_ns => Some(b),
+            _ => Some(c),
+        })
+    }
+}
+
+/// The object nearest to a point on the table (the lowest index wins a tie).
+pub fn nearest_object(objects: &[Object], x_m: f64, y_m: f64) -> Option<u32> {
+    let mut best: Option<(u32, f64)> = None;
+    for o in objects {
+        let d2 = (o.x_m - x_m).powi(2) + (o.y_m - y_m).powi(2);
+        if best.is_none_or(|(_, b)| d2 < b) {
+            best = Some((o.id, d2));
+        }
+    }
+    best.map(|(id, _)| id)
+}
+
+/// Baseline 1: the nearest object to the latest hit point, whatever the modality.
+#[derive(Debug, Clone)]
+pub struct Nearest {
+    objects: Vec<Object>,
+    latest: Latest,
+    rule: Debounce,
+}
+
+impl Nearest {
+    /// For these objects.
+    pub fn new(objects: &[Object], config: BaselineConfig) -> Self {
+        Self {
+            objects: objects.to_vec(),
+            latest: Latest::new(config.cue_timeout_secs),
+            rule: Debounce::new(config.n_consecutive),
+        }
+    }
+}
+
+impl Method for Nearest {
+    fn observe(&mut self, cue: &EvalCue) {
+        self.latest.observe(cue);
+    }
+
+    fn tick(&mut self, now_ns: i64) -> Option<u32> {
+        let active = self.latest.expire(now_ns);
+        let candidate = self.latest.newest().and_then(|c| nearest_object(&self.objects, c.x_m, c.y_m));
+        self.rule.update(active, candidate)
+    }
+}
+
+/// Angle between a ray and the direction from its origin to a table point, radians.
+pub fn ray_angle_rad(origin: [f64; 3], direction: [f64; 3], target: [f64; 3]) -> f64 {
+    let to = [target[0] - origin[0], target[1] - origin[1], target[2] - origin[2]];
+    let dot: f64 = to.iter().zip(&direction).map(|(a, b)| a * b).sum();
+    let cross = [
+        direction[1] * to[2] - direction[2] * to[1],
+        direction[2] * to[0] - direction[0] * to[2],
+        direction[0] * to[1] - direction[1] * to[0],
+    ];
+    let cross_norm = cross.iter().map(|v| v * v).sum::<f64>().sqrt();
+    cross_norm.atan2(dot)
+}
+
+/// Baseline 2: the object at the smallest angle from the latest pointing ray (a pointing cone), or from the latest
+/// gaze ray when no pointing cue is live.
+#[derive(Debug, Clone)]
+pub struct Angle {
+    objects: Vec<Object>,
+    latest: Latest,
+    rule: Debounce,
+}
+
+impl Angle {
+    /// For these objects.
+    pub fn new(objects: &[Object], config: BaselineConfig) -> Self {
+        Self {
+            objects: objects.to_vec(),
+            latest: Latest::new(config.cue_timeout_secs),
+            rule: Debounce::new(config.n_consecutive),
+        }
+    }
+}
+
+impl Method for Angle {
+    fn observe(&mut self, cue: &EvalCue) {
+        self.latest.observe(cue);
+    }
+
+    fn tick(&mut self, now_ns: i64) -> Option<u32> {
+        let active = self.latest.expire(now_ns);
+        let ray = self.latest.cues[POINTING].or(self.latest.cues[GAZE]);
+        let candidate = ray.and_then(|c| {
+            let mut best: Option<(u32, f64)> = None;
+            for o in &self.objects {
+                let a = ray_angle_rad(c.origin, c.direction, [o.x_m, o.y_m, 0.0]);
+                if best.is_none_or(|(_, b)| a < b) {
+                    best = Some((o.id, a));
+                }
+            }
+            best.map(|(id, _)| id)
+        });
+        self.rule.update(active, candidate)
+    }
+}
+
+/// Baseline 3: a discrete Bayes filter (HMM) over the objects.
+///
+/// Each tick: predict with a sticky transition (stay with `1 - switch_per_tick`, else any other object evenly),
+/// then multiply in every cue that arrived since the last tick, an isotropic Gaussian of its hit point around each
+/// object's centre with its modality's variance. The MAP object is recognised once its posterior reaches the
+/// threshold and stays recognised until another one does; with no live cue the belief resets to uniform and
+/// nothing is recognised.
+#[derive(Debug, Clone)]
+pub struct Bayes {
+    objects: Vec<Object>,
+    config: BayesConfig,
+    latest: Latest,
+    log_belief: Vec<f64>,
+    pending: Vec<EvalCue>,
+    recognized: Option<u32>,
+}
+
+impl Bayes {
+    /// For these objects, belief uniform.
+    pub fn new(objects: &[Object], config: BayesConfig) -> Self {
+        let k = objects.len().max(1) as f64;
+        Self {
+            objects: objects.to_vec(),
+            config,
+            latest: Latest::new(config.cue_timeout_secs),
+            log_belief: vec![-k.ln(); objects.len()],
+            pending: Vec::new(),
+            recognized: None,
+        }
+    }
+
+    /// The current posterior over the objects, in the order given.
+    pub fn posterior(&self) -> Vec<f64> {
+        self.log_belief.iter().map(|l| l.exp()).collect()
+    }
+
+    fn normalise(&mut self) {
+        let max = self.log_belief.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let sum: f64 = self.log_belief.iter().map(|l| (l - max).exp()).sum();
+        let log_z = max + sum.ln();
+        for l in &mut self.log_belief {
+            *l -= log_z;
+        }
+    }
+}
+
+impl Method for Bayes {
+    fn observe(&mut self, cue: &EvalCue) {
+        self.latest.observe(cue);
+        self.pending.push(*cue);
+    }
+
+    fn tick(&mut self, now_ns: i64) -> Option<u32> {
+        let k = self.objects.len();
+        if !self.latest.expire(now_ns) || k == 0 {
+            let uniform = -(k.max(1) as f64).ln();
+            self.log_belief.iter_mut().for_each(|l| *l = uniform);
+            self.pending.clear();
+            self.recognized = None;
+            return None;
+        }
+        // Predict: b'_j = (1 - e) b_j + e / (k - 1) (1 - b_j).
+        if k > 1 {
+            let e = self.config.switch_per_tick.clamp(0.0, 1.0);
+            let other = e / (k - 1) as f64;
+            for l in &mut self.log_belief {
+                let b = l.exp();
+                *l = ((1.0 - e) * b + other * (1.0 - b)).max(f64::MIN_POSITIVE).ln();
+            }
+        }
+        // Update with every cue since the last tick.
+        for c in std::mem::take(&mut self.pending) {
+            let var =
+                if c.modality == POINTING { self.config.pointing_variance_m2 } else { self.config.gaze_variance_m2 };
+            for (l, o) in self.log_belief.iter_mut().zip(&self.objects) {
+                let d2 = (o.x_m - c.x_m).powi(2) + (o.y_m - c.y_m).powi(2);
+                *l -= d2 / (2.0 * var);
+            }
+            self.normalise();
+        }
+        let (best, log_p) = self
+            .log_belief
+            .iter()
+            .enumerate()
+            .fold((0, f64::NEG_INFINITY), |acc, (i, &l)| if l > acc.1 { (i, l) } else { acc });
+        if log_p.exp() >= self.config.threshold {
+            self.recognized = self.objects.get(best).map(|o| o.id);
+        }
+        self.recognized
+    }
+}
+
+/// Baseline 4: the plurality of the nearest objects of every cue (both modalities) in a sliding window.
+///
+/// A tie goes to the tied object voted for most recently.
+#[derive(Debug, Clone)]
+pub struct Vote {
+    objects: Vec<Object>,
+    window_ns: i64,
+    votes: VecDeque<(i64, u32)>,
+    rule: Debounce,
+}
+
+impl Vote {
+    /// For these objects.
+    pub fn new(objects: &[Object], config: VoteConfig) -> Self {
+        Self {
+            objects: objects.to_vec(),
+            window_ns: secs_to_ns(config.window_secs),
+            votes: VecDeque::new(),
+            rule: Debounce::new(config.n_consecutive),
+        }
+    }
+}
+
+impl Method for Vote {
+    fn observe(&mut self, cue: &EvalCue) {
+        if let Some(id) = nearest_object(&self.objects, cue.x_m, cue.y_m) {
+            self.votes.push_back((cue.stamp_ns, id));
+        }
+    }
+
+    fn tick(&mut self, now_ns: i64) -> Option<u32> {
+        while self.votes.front().is_some_and(|&(t, _)| now_ns.saturating_sub(t) > self.window_ns) {
+            self.votes.pop_front();
+        }
+        let active = !self.votes.is_empty();
+        // (count, last position) per object; the winner has the most votes, then the latest vote.
+        let mut best: Option<(u32, usize, usize)> = None;
+        for o in &self.objects {
+            let mut count = 0;
+            let mut last = 0;
+            for (i, &(_, id)) in self.votes.iter().enumerate() {
+                if id == o.id {
+                    count += 1;
+                    last = i;
+                }
+            }
+            if count > 0 && best.is_none_or(|(_, c, l)| (count, last) > (c, l)) {
+                best = Some((o.id, count, last));
+            }
+        }
+        self.rule.update(active, best.map(|(id, _, _)| id))
+    }
+}

@@ -1,0 +1,128 @@
+//! What is measured on a decision timeline, and the confidence intervals of the aggregates.
+
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+/// The outcome of one reference (one referenced object over its time span) for one method.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Outcome {
+    /// The decision at the last tick at or before the reference's end (the end of its hold) is the referenced
+    /// object.
+    pub success: bool,
+    /// The first object recognised during the reference is the referenced one (the robot of the paper turns to
+    /// the first object it recognises); false if nothing is recognised.
+    pub first_correct: bool,
+    /// Seconds from the reference's onset to the first tick whose decision is the referenced object; `None` if
+    /// that never happens before the reference ends.
+    pub time_to_recognition_secs: Option<f64>,
+    /// Ticks during the reference where the decision changes to a wrong object (from nothing, the right object or
+    /// another wrong one).
+    pub wrong_switches: u32,
+}
+
+/// Scores one reference, `target` held from `start_ns` (movement onset) to `end_ns` (the next onset, exclusive),
+/// on a timeline of `(tick time, decision)` in increasing time.
+///
+/// Ticks in `[start_ns, end_ns)` belong to the reference; the decision before its first tick is that of the last
+/// earlier tick (none if there is none).
+pub fn score(timeline: &[(i64, Option<u32>)], target: u32, start_ns: i64, end_ns: i64) -> Outcome {
+    let mut previous = None;
+    let mut last = None;
+    let mut first_recognised = None;
+    let mut ttr = None;
+    let mut wrong_switches = 0;
+    for &(t, d) in timeline {
+        if t < start_ns {
+            previous = d;
+            continue;
+        }
+        if t >= end_ns {
+            break;
+        }
+        if d != previous && d.is_some_and(|id| id != target) {
+            wrong_switches += 1;
+        }
+        if first_recognised.is_none() && d.is_some() {
+            first_recognised = d;
+        }
+        if ttr.is_none() && d == Some(target) {
+            ttr = Some((t - start_ns) as f64 * 1e-9);
+        }
+        previous = d;
+        last = Some(d);
+    }
+    Outcome {
+        success: last.flatten() == Some(target),
+        first_correct: first_recognised == Some(target),
+        time_to_recognition_secs: ttr,
+        wrong_switches,
+    }
+}
+
+/// The two-sided 95 % z value.
+pub const Z95: f64 = 1.959_963_984_540_054;
+
+/// Wilson score interval of `successes` out of `n` at normal quantile `z`; `(0, 1)` for `n = 0`.
+pub fn wilson(successes: usize, n: usize, z: f64) -> (f64, f64) {
+    if n == 0 {
+        return (0.0, 1.0);
+    }
+    let n_f = n as f64;
+    let p = successes as f64 / n_f;
+    let z2 = z * z;
+    let denom = 1.0 + z2 / n_f;
+    let centre = (p + z2 / (2.0 * n_f)) / denom;
+    let half = z / denom * (p * (1.0 - p) / n_f + z2 / (4.0 * n_f * n_f)).sqrt();
+    ((centre - half).max(0.0), (centre + half).min(1.0))
+}
+
+/// The `q` quantile (0..=1) of sorted values by linear interpolation between order statistics (R's type 7);
+/// `None` for no values.
+pub fn quantile_sorted(sorted: &[f64], q: f64) -> Option<f64> {
+    let n = sorted.len();
+    if n == 0 {
+        return None;
+    }
+    let h = (n - 1) as f64 * q.clamp(0.0, 1.0);
+    let lo = h.floor() as usize;
+    let hi = (lo + 1).min(n - 1);
+    Some(sorted[lo] + (h - lo as f64) * (sorted[hi] - sorted[lo]))
+}
+
+/// The `q` quantile of unsorted values (see [`quantile_sorted`]).
+pub fn quantile(values: &[f64], q: f64) -> Option<f64> {
+    let mut v = values.to_vec();
+    v.sort_by(f64::total_cmp);
+    quantile_sorted(&v, q)
+}
+
+/// Mean; `None` for no values.
+pub fn mean(values: &[f64]) -> Option<f64> {
+    (!values.is_empty()).then(|| values.iter().sum::<f64>() / values.len() as f64)
+}
+
+/// Percentile bootstrap 95 % interval of `statistic` over `resamples` resamples drawn with a ChaCha8 stream seeded
+/// by `seed`; `None` for no values.
+pub fn bootstrap_ci(
+    values: &[f64],
+    statistic: impl Fn(&[f64]) -> Option<f64>,
+    resamples: usize,
+    seed: u64,
+) -> Option<(f64, f64)> {
+    if values.is_empty() || resamples == 0 {
+        return None;
+    }
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut sample = vec![0.0; values.len()];
+    let mut stats = Vec::with_capacity(resamples);
+    for _ in 0..resamples {
+        for s in &mut sample {
+            *s = values[rng.random_range(0..values.len())];
+        }
+        if let Some(v) = statistic(&sample) {
+            stats.push(v);
+        }
+    }
+    stats.sort_by(f64::total_cmp);
+    Some((quantile_sorted(&stats, 0.025)?, quantile_sorted(&stats, 0.975)?))
+}

@@ -1,0 +1,232 @@
+//! Baselines on hand-made cues, metric definitions on hand-made timelines, intervals, determinism, and a smoke run.
+
+use indicatif::ProgressBar;
+use orr_core::{GAZE, Object, POINTING};
+use orr_eval::metrics::{Z95, bootstrap_ci, quantile, score, wilson};
+use orr_eval::{
+    Angle, BaselineConfig, Bayes, BayesConfig, Debounce, EvalCue, Method, MethodSpec, Nearest, Vote, VoteConfig,
+    evaluate, presets, report,
+};
+use orr_sim::PersonParams;
+
+const TICK: i64 = 100_000_000;
+
+fn objects() -> Vec<Object> {
+    vec![Object::new(10, 0.5, 0.5, 0.03), Object::new(20, 0.8, 0.5, 0.03), Object::new(30, 1.4, 0.5, 0.03)]
+}
+
+/// Feeds one cue per tick (stamped at the tick, ticks continuing from the method's last one) and returns the
+/// decisions.
+fn run(m: &mut dyn Method, hits: &[(usize, f64, f64)]) -> Vec<Option<u32>> {
+    thread_local!(static CLOCK: std::cell::Cell<i64> = const { std::cell::Cell::new(0) });
+    hits.iter()
+        .map(|&(modality, x, y)| {
+            let t = CLOCK.with(|c| {
+                c.set(c.get() + TICK);
+                c.get()
+            });
+            m.observe(&EvalCue::point(t, modality, x, y));
+            m.tick(t)
+        })
+        .collect()
+}
+
+#[test]
+fn debounce_needs_n_identical_candidates_and_forgets_without_cues() {
+    let mut d = Debounce::new(3);
+    assert_eq!(d.update(true, Some(1)), None);
+    assert_eq!(d.update(true, Some(1)), None);
+    assert_eq!(d.update(true, Some(1)), Some(1));
+    assert_eq!(d.update(true, Some(2)), Some(1), "one different candidate does not switch");
+    assert_eq!(d.update(true, None), Some(1), "no candidate keeps the recognised object");
+    assert_eq!(d.update(false, None), None, "no live cue: nothing recognised");
+}
+
+#[test]
+fn nearest_hit_picks_the_nearest_object_after_n_ticks() {
+    let mut m = Nearest::new(&objects(), BaselineConfig { n_consecutive: 3, cue_timeout_secs: 1.0 });
+    let d = run(&mut m, &[(GAZE, 0.75, 0.9), (POINTING, 0.76, 0.3), (GAZE, 0.7, 0.5), (GAZE, 1.2, 0.5)]);
+    assert_eq!(d, vec![None, None, Some(20), Some(20)]);
+    // Three more hits nearest to object 30 switch to it.
+    let d = run(&mut m, &[(GAZE, 1.2, 0.5), (GAZE, 1.2, 0.5)]);
+    assert_eq!(d, vec![Some(20), Some(30)]);
+}
+
+#[test]
+fn nearest_hit_forgets_after_the_cue_timeout() {
+    let mut m = Nearest::new(&objects(), BaselineConfig { n_consecutive: 1, cue_timeout_secs: 0.5 });
+    m.observe(&EvalCue::point(TICK, GAZE, 0.5, 0.5));
+    assert_eq!(m.tick(TICK), Some(10));
+    assert_eq!(m.tick(6 * TICK), Some(10), "0.5 s old: still live");
+    assert_eq!(m.tick(7 * TICK), None, "older than the timeout");
+}
+
+#[test]
+fn smallest_angle_prefers_the_pointing_ray_and_picks_the_aimed_object() {
+    let mut m = Angle::new(&objects(), BaselineConfig { n_consecutive: 1, cue_timeout_secs: 1.0 });
+    // A gaze ray toward object 30 and a pointing ray from the wrist toward object 10, overshooting it.
+    let wrist = [1.1, -0.1, 0.5];
+    let aim = |x: f64, y: f64| [x - wrist[0], y - wrist[1], -wrist[2] * 0.8];
+    let gaze = EvalCue {
+        stamp_ns: TICK,
+        modality: GAZE,
+        origin: [1.0, -0.25, 0.85],
+        direction: [0.4, 0.75, -0.85],
+        x_m: 1.4,
+        y_m: 0.5,
+    };
+    let point =
+        EvalCue { stamp_ns: TICK, modality: POINTING, origin: wrist, direction: aim(0.5, 0.5), x_m: 0.35, y_m: 0.64 };
+    m.observe(&gaze);
+    assert_eq!(m.tick(TICK), Some(30), "gaze alone");
+    m.observe(&point);
+    assert_eq!(m.tick(2 * TICK), Some(10), "pointing wins over gaze");
+}
+
+#[test]
+fn bayes_filter_stickiness_resists_a_single_outlier() {
+    let config = BayesConfig { switch_per_tick: 0.02, threshold: 0.9, ..BayesConfig::default() };
+    let mut m = Bayes::new(&objects(), config);
+    let d = run(&mut m, &[(POINTING, 0.52, 0.5); 4]);
+    assert_eq!(d.last(), Some(&Some(10)));
+    // One gaze cue right on the neighbour, 30 cm away.
+    let d = run(&mut m, &[(GAZE, 0.8, 0.5)]);
+    assert_eq!(d, vec![Some(10)], "a single outlier does not switch");
+    let p = m.posterior();
+    assert!((p.iter().sum::<f64>() - 1.0).abs() < 1e-9);
+    // Persistent evidence does.
+    let d = run(&mut m, &[(GAZE, 0.8, 0.5); 6]);
+    assert_eq!(d.last(), Some(&Some(20)));
+}
+
+#[test]
+fn bayes_filter_flips_on_one_far_outlier() {
+    // The limit of a pure Gaussian likelihood: the transitions cap the log-odds at ln((1 - e) / (e / (k - 1))),
+    // 4.6 nats here, and one gaze hit 0.9 m off brings 13.5 nats.
+    let mut m = Bayes::new(&objects(), BayesConfig::default());
+    run(&mut m, &[(POINTING, 0.52, 0.5); 4]);
+    assert_eq!(run(&mut m, &[(GAZE, 1.4, 0.5)]), vec![Some(30)]);
+}
+
+#[test]
+fn bayes_filter_fuses_modalities_by_their_variances() {
+    // Pointing at 20 with a tight variance against gaze at 10 with a broad one: pointing wins.
+    let config = BayesConfig {
+        gaze_variance_m2: 0.2,
+        pointing_variance_m2: 0.01,
+        switch_per_tick: 0.0,
+        threshold: 0.9,
+        cue_timeout_secs: 1.0,
+    };
+    let mut m = Bayes::new(&objects(), config);
+    let d = run(&mut m, &[(GAZE, 0.5, 0.5), (POINTING, 0.8, 0.5), (GAZE, 0.5, 0.5), (POINTING, 0.8, 0.5)]);
+    assert_eq!(d.last(), Some(&Some(20)));
+}
+
+#[test]
+fn majority_vote_counts_the_window_only() {
+    let mut m = Vote::new(&objects(), VoteConfig { window_secs: 0.35, n_consecutive: 1 });
+    // Votes 10, 10, 20: 10 wins.
+    let d = run(&mut m, &[(GAZE, 0.5, 0.5), (GAZE, 0.5, 0.5), (GAZE, 0.8, 0.5)]);
+    assert_eq!(d, vec![Some(10), Some(10), Some(10)]);
+    // Two more 20s: the window (0.35 s) holds 10, 20, 20, 20 at tick 5, then 20, 20, 20.
+    let d = run(&mut m, &[(GAZE, 0.8, 0.5), (GAZE, 0.8, 0.5)]);
+    assert_eq!(d, vec![Some(20), Some(20)]);
+}
+
+#[test]
+fn majority_vote_tie_goes_to_the_latest_vote() {
+    let mut m = Vote::new(&objects(), VoteConfig { window_secs: 10.0, n_consecutive: 1 });
+    let d = run(&mut m, &[(GAZE, 0.5, 0.5), (GAZE, 1.4, 0.5)]);
+    assert_eq!(d, vec![Some(10), Some(30)]);
+}
+
+fn timeline(decisions: &[Option<u32>]) -> Vec<(i64, Option<u32>)> {
+    decisions.iter().enumerate().map(|(k, &d)| ((k as i64 + 1) * TICK, d)).collect()
+}
+
+#[test]
+fn score_defines_success_time_to_recognition_and_wrong_switches() {
+    // Ticks at 0.1 .. 1.0 s; the reference runs from 0.2 s to 0.9 s (exclusive).
+    let t = timeline(&[Some(9), None, Some(2), Some(1), Some(2), Some(1), None, Some(1), Some(2), Some(2)]);
+    let o = score(&t, 1, 2 * TICK, 9 * TICK);
+    // Ticks in the reference: 0.2 None, 0.3 2, 0.4 1, 0.5 2, 0.6 1, 0.7 None, 0.8 1.
+    assert!(o.success, "last decision before the end is 1");
+    assert!(!o.first_correct, "first recognised was 2");
+    assert!((o.time_to_recognition_secs.unwrap() - 0.2).abs() < 1e-9, "first 1 at 0.4 s, onset 0.2 s");
+    assert_eq!(o.wrong_switches, 2, "None -> 2 and 1 -> 2");
+    // A decision that stays wrong counts once; success fails; no recognition.
+    let t = timeline(&[Some(2), Some(2), Some(2)]);
+    let o = score(&t, 1, 0, 10 * TICK);
+    assert_eq!((o.success, o.first_correct, o.time_to_recognition_secs, o.wrong_switches), (false, false, None, 1));
+    // A wrong decision carried over from before the onset is not a switch.
+    let o = score(&t, 1, 2 * TICK, 10 * TICK);
+    assert_eq!(o.wrong_switches, 0);
+}
+
+#[test]
+fn wilson_interval_matches_reference_values() {
+    let close = |a: (f64, f64), b: (f64, f64)| (a.0 - b.0).abs() < 1e-9 && (a.1 - b.1).abs() < 1e-9;
+    assert!(close(wilson(8, 10, Z95), (0.490_162_471_536_641_8, 0.943_317_848_545_624_8)));
+    assert!(close(wilson(0, 10, Z95), (0.0, 0.277_532_799_862_889_2)));
+    assert!(close(wilson(15, 15, Z95), (0.796_116_698_964_151_5, 1.0)));
+    assert!(close(wilson(14, 15, Z95), (0.701_834_701_262_199_8, 0.988_133_104_506_731_5)));
+    assert_eq!(wilson(0, 0, Z95), (0.0, 1.0));
+}
+
+#[test]
+fn quantile_and_bootstrap() {
+    assert_eq!(quantile(&[3.0, 1.0, 2.0, 4.0], 0.5), Some(2.5));
+    assert_eq!(quantile(&[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0, 10.0], 0.9), Some(9.1));
+    assert_eq!(quantile(&[], 0.5), None);
+    let v: Vec<f64> = (0..50).map(f64::from).collect();
+    let a = bootstrap_ci(&v, |s| quantile(s, 0.5), 200, 5).unwrap();
+    let b = bootstrap_ci(&v, |s| quantile(s, 0.5), 200, 5).unwrap();
+    assert_eq!(a, b, "fixed seed, same interval");
+    assert!(a.0 < 24.5 && 24.5 < a.1);
+}
+
+#[test]
+fn evaluation_is_deterministic_whatever_the_thread_count() {
+    let methods = presets::compared_methods();
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        pool.install(|| evaluate(&PersonParams::default(), &methods, 3, 11, &ProgressBar::hidden()).unwrap())
+    };
+    let one = run(1);
+    let two = run(2);
+    assert_eq!(one, two);
+    assert_eq!(report::detail_table(&one), report::detail_table(&two));
+    assert_eq!(one.cells.len(), methods.len() * 4);
+    assert!(one.cells.iter().all(|c| c.success.n == 3));
+}
+
+#[test]
+fn noiseless_person_is_recognised_by_every_method() {
+    let mut methods = presets::compared_methods();
+    methods.push(MethodSpec::Nearest(BaselineConfig::default()));
+    let eval = evaluate(&PersonParams::noiseless(), &methods, 2, 3, &ProgressBar::hidden()).unwrap();
+    for c in &eval.cells {
+        assert_eq!(c.success.k, c.success.n, "{} in {:?}", c.method, c.condition);
+    }
+}
+
+#[test]
+fn command_smoke_run_writes_tables_csv_and_plots() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_orr-eval"))
+        .args(["run", "--trials", "2", "--seed", "5", "--out"])
+        .arg(dir.path())
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let stdout = String::from_utf8(out.stdout).unwrap();
+    assert!(stdout.contains("| condition | paper A | paper B | field (paper) |"));
+    assert!(stdout.contains("| low / gazing | 66.67 | 41.67 |"));
+    for f in ["table.md", "summary.csv", "ttr.csv", "success.png", "ttr.png"] {
+        let meta = std::fs::metadata(dir.path().join(f)).unwrap();
+        assert!(meta.len() > 0, "{f} is empty");
+    }
+    let csv = std::fs::read_to_string(dir.path().join("summary.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 1 + 6 * 4);
+}
