@@ -91,6 +91,36 @@ impl Default for ObjectMapConfig {
     }
 }
 
+/// How the attention map (Eq. 6) is scaled before it drives the field.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Normalization {
+    /// As the paper: the product of the gesture and object maps, unscaled.
+    #[default]
+    None,
+    /// Divisive normalisation (beyond the paper): `S = A (1 + c) / (max A + c)` with `c = semi_saturation`, so the
+    /// most attended object gets a full-strength stimulus when the cues point near it, whatever the cues' offset,
+    /// while a map with nothing attended (`max A << c`) stays near zero.
+    Divisive,
+}
+
+/// Scaling of the attention map.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct AttentionConfig {
+    /// Which scaling.
+    pub normalization: Normalization,
+    /// Semi-saturation constant `c` of divisive normalisation (> 0): attention maps whose peak is far below it
+    /// are not boosted.
+    pub semi_saturation: f64,
+}
+
+impl Default for AttentionConfig {
+    fn default() -> Self {
+        Self { normalization: Normalization::None, semi_saturation: 0.05 }
+    }
+}
+
 /// Selection and recognition.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -139,6 +169,8 @@ pub struct RecognizerConfig {
     pub modalities: Vec<ModalityConfig>,
     /// Object map.
     pub objects: ObjectMapConfig,
+    /// Scaling of the attention map.
+    pub attention: AttentionConfig,
     /// Selection and recognition.
     pub recognition: RecognitionConfig,
     /// Maps rays given in the camera frame into the table frame.
@@ -188,6 +220,7 @@ impl RecognizerConfig {
                 },
             ],
             objects: ObjectMapConfig::default(),
+            attention: AttentionConfig::default(),
             recognition: RecognitionConfig::default(),
             table_from_camera: RigidTransform::default(),
         }
@@ -276,6 +309,7 @@ impl RecognizerConfig {
                 format!("must be finite and >= 0 cells, got {}", self.objects.blur_cells),
             );
         }
+        positive("attention.semi_saturation", self.attention.semi_saturation, "")?;
         if self.recognition.n_consecutive == 0 {
             return bad("recognition.n_consecutive", "must be >= 1, got 0".into());
         }

@@ -32,8 +32,8 @@ mod maps;
 mod recognizer;
 
 pub use config::{
-    ConfigError, GAZE, ModalityConfig, ObjectMapConfig, POINTING, RecognitionConfig, RecognizerConfig, TableConfig,
-    VarianceMode,
+    AttentionConfig, ConfigError, GAZE, ModalityConfig, Normalization, ObjectMapConfig, POINTING, RecognitionConfig,
+    RecognizerConfig, TableConfig, VarianceMode,
 };
 pub use error::{CueError, ObjectError, TimeError};
 pub use geometry::{

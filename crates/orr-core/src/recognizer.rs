@@ -7,7 +7,7 @@ use nalgebra::Isometry3;
 
 use crate::geometry::derived_variance_m2;
 use crate::maps::{add_gaussian, object_map, region};
-use crate::{ConfigError, CueError, ObjectError, Ray, RecognizerConfig, TimeError, VarianceMode};
+use crate::{ConfigError, CueError, Normalization, ObjectError, Ray, RecognizerConfig, TimeError, VarianceMode};
 
 /// An object on the table.
 #[derive(Debug, Clone, PartialEq)]
@@ -513,8 +513,15 @@ impl Recognizer {
             let active = total_weight > 0.0;
             // Attention map (Eq. 6): gesture map times object map; zero without cues (no division by zero).
             let norm = if active { 1.0 / total_weight } else { 0.0 };
+            let mut max_attention = 0.0_f32;
             for ((s, &g), &o) in p.stimulus.iter_mut().zip(&self.gesture).zip(&self.object_map) {
                 *s = g * norm * o;
+                max_attention = max_attention.max(*s);
+            }
+            if self.config.attention.normalization == Normalization::Divisive {
+                let c = self.config.attention.semi_saturation as f32;
+                let scale = (1.0 + c) / (max_attention + c);
+                p.stimulus.iter_mut().for_each(|s| *s *= scale);
             }
             // A stimulus of the field's own size built from finite numbers cannot be refused.
             let _ = p.field.step(&p.stimulus, self.config.dt_secs);

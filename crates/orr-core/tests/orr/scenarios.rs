@@ -242,3 +242,23 @@ fn the_same_cues_give_the_same_referents_bit_for_bit() {
     };
     assert_eq!(run(), run());
 }
+
+#[test]
+fn divisive_normalisation_recovers_an_offset_gaze_but_not_a_gaze_at_nothing() {
+    // A gaze hit 0.35 m beyond object 2 (the head-turn undershoot of docs/SIMULATOR.md).
+    let run = |normalization, hit: (f64, f64)| {
+        let mut config = RecognizerConfig::paper();
+        config.attention.normalization = normalization;
+        let mut rec = Recognizer::new(config).unwrap();
+        rec.set_objects(&objects(false)).unwrap();
+        (0..20).map(|_| tick(&mut rec, &[(GAZE, hit)])).last().unwrap()
+    };
+    let beyond = (0.866, 0.45 + 0.35);
+    let paper = run(orr_core::Normalization::None, beyond);
+    assert_eq!(paper.object_id, None, "as the paper: the attention there is far below threshold: {paper:?}");
+    let divisive = run(orr_core::Normalization::Divisive, beyond);
+    assert_eq!(divisive.object_id, Some(2), "{divisive:?}");
+    // Gazing at a far corner with no object near it: the attention peak is far below the semi-saturation constant.
+    let nothing = run(orr_core::Normalization::Divisive, (1.95, 0.95));
+    assert_eq!((nothing.state, nothing.object_id), (State::Tracking, None), "{nothing:?}");
+}
