@@ -24,6 +24,8 @@ tools=(
     "mypy>=1.10"
     "matplotlib>=3.5"
     "iceoryx2==0.10.0"
+    "mcap>=1.1"
+    "furhat-remote-api==1.0.2"
 )
 stamp="$venv/.orr-tools"
 if [ "$(cat "$stamp" 2>/dev/null || true)" != "${tools[*]}" ]; then

@@ -9,6 +9,10 @@ Submodules, imported on first use:
 
 - ``orr.adapters``: perception outputs (COCO keypoints, head pose) to rays in the table frame.
 - ``orr.msgs``: the daemon's wire contract as ``ctypes`` structures.
+- ``orr.client``: ``orr.Client``, which publishes objects and cues to a running ``orr-daemon`` and
+  reads its referents, field and status (needs the ``iceoryx2`` wheel: the ``client`` extra).
+- ``orr.plot``: the field, objects and hit points as a matplotlib figure, and an animation of a
+  recording (the ``plot`` extra).
 
 Example::
 
@@ -34,7 +38,7 @@ Errors are ``orr.OrrError`` subclasses (all ``ValueError``) carrying the core's 
 from __future__ import annotations
 
 import importlib
-from types import ModuleType
+from typing import TYPE_CHECKING, Any
 
 from orr._orr import (
     ConfigError,
@@ -58,6 +62,9 @@ from orr._orr import (
     __version__,
 )
 
+if TYPE_CHECKING:
+    from orr.client import Client as Client
+
 __all__ = [
     "ConfigError",
     "CueError",
@@ -80,11 +87,14 @@ __all__ = [
     "__version__",
 ]
 
-_SUBMODULES = ("adapters", "msgs")
+_SUBMODULES = ("adapters", "client", "msgs", "plot")
 
 
-def __getattr__(name: str) -> ModuleType:
-    # Submodules load lazily, so that `import orr` stays cheap and `orr.msgs` works without its own import.
+def __getattr__(name: str) -> Any:
+    # Submodules load lazily, so that `import orr` stays cheap and `orr.msgs` works without its own import;
+    # `orr.Client` imports orr.client on first use, and iceoryx2 only when a Client is made.
     if name in _SUBMODULES:
         return importlib.import_module(f"orr.{name}")
+    if name == "Client":
+        return importlib.import_module("orr.client").Client
     raise AttributeError(f"module 'orr' has no attribute {name!r}")
