@@ -10,4 +10,5 @@ vpy="$root/.venv/bin/python"
 cd "$root/crates/orr-py"
 "$vpy" -m pytest -q tests
 "$vpy" -m mypy.stubtest orr._orr
-"$vpy" -m mypy python/orr/adapters.py python/orr/__init__.py tests
+# The ROS bridge (python/orr/ros) needs rospy, which only the ROS venv has: scripts/ros-test.sh checks it.
+"$vpy" -m mypy --exclude '^python/orr/ros/' python/orr tests examples
