@@ -6,7 +6,7 @@
 #
 # Steps: formatting, clippy with warnings denied, the binaries (end-to-end tests start the real daemon),
 # the Python package (venv + maturin build through pip), the Rust tests, the bench smoke run, the Python tests
-# and the stub check.
+# and the stub check, and the ROS bridge tests when ROS is installed (scripts/ros-setup.sh installs it; CI does).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
@@ -36,3 +36,6 @@ fi
 
 step "Python tests and stub check (scripts/py-test.sh)"
 scripts/py-test.sh
+
+step "ROS bridge tests (scripts/ros-test.sh; they skip, saying so, when ROS is not installed)"
+scripts/ros-test.sh

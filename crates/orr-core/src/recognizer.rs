@@ -291,6 +291,7 @@ impl Recognizer {
         }
         self.objects = placed;
         self.refresh_object_map();
+        self.forget_missing_objects();
         Ok(())
     }
 
@@ -311,8 +312,22 @@ impl Recognizer {
         let removed = self.objects.remove(&id).is_some();
         if removed {
             self.refresh_object_map();
+            self.forget_missing_objects();
         }
         removed
+    }
+
+    /// A removed object can no longer be recognised or be a candidate: its streak starts over.
+    fn forget_missing_objects(&mut self) {
+        for p in self.persons.values_mut() {
+            if p.recognized.is_some_and(|id| !self.objects.contains_key(&id)) {
+                p.recognized = None;
+            }
+            if p.candidate.is_some_and(|id| !self.objects.contains_key(&id)) {
+                p.candidate = None;
+                p.streak = 0;
+            }
+        }
     }
 
     /// The objects, by id.

@@ -207,6 +207,10 @@ fn objects_are_added_moved_and_removed_by_id_and_bad_ones_refused() {
     assert_eq!(ids, vec![1, 3, 4]);
     let moved = (1.8, 0.8);
     assert!(ticks_to_recognise(&mut rec, &[(POINTING, moved)], 1, 10).is_some(), "the moved object is found");
+    // Removing the recognised object ends its recognition at once; pointing at its place then names nothing.
+    assert!(rec.remove_object(1));
+    let r = tick(&mut rec, &[(POINTING, moved)]);
+    assert_eq!((r.state, r.object_id, r.candidate_id), (State::Tracking, None, None), "{r:?}");
 }
 
 #[test]

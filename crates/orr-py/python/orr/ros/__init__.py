@@ -1,0 +1,375 @@
+"""The ROS 1 bridge: ``orr`` inside a ROS graph (rospy node ``orr_bridge``, ``python -m orr.ros``).
+
+The node connects ROS topics to a running ``orr-daemon`` through ``orr.Client``, so the daemon stays
+the one engine. It subscribes to objects (``visualization_msgs/MarkerArray``) and to gaze and pointing
+cues (``geometry_msgs/PointStamped`` hit points, ``geometry_msgs/PoseStamped`` rays along the pose's x
+axis), and publishes the referent (``std_msgs/String`` JSON and ``std_msgs/Int32``), a look-at target
+(``geometry_msgs/PointStamped``), the field (``nav_msgs/OccupancyGrid``, 0-100) and the scene
+(``visualization_msgs/MarkerArray``). docs/ROS.md lists the parameters and topics.
+
+This module is the thin ROS-facing layer: every conversion is in ``orr.ros.convert``, which needs no
+ROS. rospy is imported here only if it is installed (Debian: ``python3-rospy``, seen by a venv made
+with ``/usr/bin/python3 -m venv --system-site-packages``), so ``orr.ros.convert`` imports anywhere.
+"""
+
+from __future__ import annotations
+
+import math
+import queue
+import sys
+import time
+from typing import Any, Callable, Dict, Optional, Sequence, Tuple
+
+from orr.ros import convert
+from orr.ros.convert import CueDisplay, FrameMap, MarkerData, ObjectTable, StampPolicy
+
+try:  # pragma: no cover - depends on the machine
+    import rospy
+    from geometry_msgs.msg import Point, PointStamped, PoseStamped, Quaternion
+    from nav_msgs.msg import OccupancyGrid
+    from std_msgs.msg import ColorRGBA, Int32, String
+    from visualization_msgs.msg import Marker, MarkerArray
+
+    HAVE_ROSPY = True
+except ImportError:  # pragma: no cover
+    HAVE_ROSPY = False
+
+__all__ = ["Bridge", "DEFAULTS", "HAVE_ROSPY", "convert", "main"]
+
+NODE_NAME = "orr_bridge"
+
+DEFAULTS: Dict[str, Any] = {
+    "service_prefix": "orr",
+    "objects_topic": "orr/objects",
+    "objects_replace": False,
+    "gaze_topic": "orr/gaze",
+    "gaze_pose_topic": "orr/gaze_pose",
+    "pointing_topic": "orr/pointing",
+    "pointing_pose_topic": "orr/pointing_pose",
+    "referent_topic": "orr/referent",
+    "object_id_topic": "orr/object_id",
+    "look_at_topic": "orr/look_at",
+    "field_topic": "orr/field",
+    "markers_topic": "orr/markers",
+    "table_frame": "table",
+    "frames": {},
+    "person_id": 0,
+    "stamps": "auto",
+    "stamp_window_secs": 5.0,
+    "field_min": -0.1,
+    "field_max": 1.0,
+    "cue_display_secs": 1.0,
+    "poll_hz": 50.0,
+}
+"""The private parameters (``~name``) and their defaults."""
+
+WARN_PERIOD = 5.0  # seconds between two warnings from the same place
+
+
+# rospy throttles a warning per call site, so each kind of input gets a call site of its own (a line of
+# this table): a flood of bad gaze points never hides the first bad pointing pose.
+_WARN: Dict[str, Callable[[str], None]] = {}
+if HAVE_ROSPY:  # pragma: no branch
+    _WARN = {
+        "objects": lambda text: rospy.logwarn_throttle(WARN_PERIOD, text),
+        "marker": lambda text: rospy.logwarn_throttle(WARN_PERIOD, text),
+        "gaze point": lambda text: rospy.logwarn_throttle(WARN_PERIOD, text),
+        "pointing point": lambda text: rospy.logwarn_throttle(WARN_PERIOD, text),
+        "gaze pose": lambda text: rospy.logwarn_throttle(WARN_PERIOD, text),
+        "pointing pose": lambda text: rospy.logwarn_throttle(WARN_PERIOD, text),
+        "queue": lambda text: rospy.logwarn_throttle(WARN_PERIOD, text),
+        "client": lambda text: rospy.logwarn_throttle(WARN_PERIOD, text),
+        "outputs": lambda text: rospy.logwarn_throttle(WARN_PERIOD, text),
+        "daemon": lambda text: rospy.logwarn_throttle(WARN_PERIOD, text),
+    }
+
+
+def _warn(kind: str, text: str) -> None:
+    """A throttled warning (``rospy.logwarn_throttle``, at most one per ``WARN_PERIOD`` per kind)."""
+    _WARN[kind]("orr_bridge: " + text)
+
+
+def _ns(stamp: Any) -> int:
+    return int(stamp.secs) * 1_000_000_000 + int(stamp.nsecs)
+
+
+class Bridge:
+    """The node's state: the client, the ROS ports and what the scene shows. ``rospy.init_node`` must
+    have been called. ROS callbacks (rospy's threads) convert and queue; ``spin_once`` (the main
+    thread) sends the queue to the daemon and publishes its outputs, so the iceoryx2 ports are used
+    from one thread only."""
+
+    def __init__(self, client_factory: Optional[Callable[[str], Any]] = None) -> None:
+        if not HAVE_ROSPY:
+            raise ImportError("orr.ros needs rospy (Debian: apt-get install python3-rospy; docs/ROS.md)")
+        p = {k: rospy.get_param("~" + k, v) for k, v in DEFAULTS.items()}
+        self.params = p
+        self.frames = FrameMap(str(p["table_frame"]), dict(p["frames"] or {}))
+        self.table_frame = self.frames.table_frame
+        self.objects = ObjectTable(self.frames, replace=bool(p["objects_replace"]))
+        self.stamps = StampPolicy(str(p["stamps"]), int(float(p["stamp_window_secs"]) * 1e9))
+        self.person_id = int(p["person_id"])
+        self.field_range = (float(p["field_min"]), float(p["field_max"]))
+        convert.scale_field([0.0], *self.field_range)  # fails early on a bad range
+        self.cue_display_ns = int(float(p["cue_display_secs"]) * 1e9)
+        self.poll_period = 1.0 / max(float(p["poll_hz"]), 1.0)
+        self.sim_time = bool(rospy.get_param("/use_sim_time", False))
+
+        if client_factory is None:
+            from orr.client import Client
+
+            def client_factory(prefix: str) -> Any:
+                return Client(prefix)
+
+        self.client = client_factory(str(p["service_prefix"]))
+        self.work: "queue.Queue[Callable[[Any], Any]]" = queue.Queue(maxsize=1024)
+        self.cues: Dict[str, Tuple[int, CueDisplay]] = {}  # modality -> (receipt ns, what to show)
+        self.field: Optional[Tuple[Any, Any]] = None  # (FieldHeader, array)
+        self.recognized_id: Optional[int] = None
+        self.scene_dirty = True
+        self.daemon_seen = False
+
+        self.pub_referent = rospy.Publisher(p["referent_topic"], String, queue_size=10)
+        self.pub_object_id = rospy.Publisher(p["object_id_topic"], Int32, queue_size=10)
+        self.pub_look_at = rospy.Publisher(p["look_at_topic"], PointStamped, queue_size=10)
+        self.pub_field = rospy.Publisher(p["field_topic"], OccupancyGrid, queue_size=2, latch=True)
+        self.pub_markers = rospy.Publisher(p["markers_topic"], MarkerArray, queue_size=2, latch=True)
+        self.subs = [
+            rospy.Subscriber(p["objects_topic"], MarkerArray, self.on_objects, queue_size=10),
+            rospy.Subscriber(p["gaze_topic"], PointStamped, self.on_point, "gaze", queue_size=50),
+            rospy.Subscriber(p["pointing_topic"], PointStamped, self.on_point, "pointing", queue_size=50),
+            rospy.Subscriber(p["gaze_pose_topic"], PoseStamped, self.on_pose, "gaze", queue_size=50),
+            rospy.Subscriber(p["pointing_pose_topic"], PoseStamped, self.on_pose, "pointing", queue_size=50),
+        ]
+        rospy.loginfo(
+            "orr_bridge: daemon prefix %r, table frame %r, frames %s, objects on %s, cues on %s",
+            p["service_prefix"],
+            self.table_frame,
+            self.frames.frames,
+            rospy.resolve_name(p["objects_topic"]),
+            ", ".join(rospy.resolve_name(p[k]) for k in ("gaze_topic", "gaze_pose_topic", "pointing_topic", "pointing_pose_topic")),
+        )
+
+    # -- in: ROS callbacks (rospy threads); convert, then queue for the main thread --------------
+
+    def _queue(self, job: Callable[[Any], Any]) -> None:
+        try:
+            self.work.put_nowait(job)
+        except queue.Full:
+            _warn("queue", "the queue to the daemon is full, dropping input")
+
+    def on_objects(self, msg: "MarkerArray") -> None:
+        try:
+            markers = [
+                MarkerData(
+                    action=int(m.action),
+                    id=int(m.id),
+                    frame_id=m.header.frame_id,
+                    position=(m.pose.position.x, m.pose.position.y, m.pose.position.z),
+                    scale_x=float(m.scale.x),
+                    text=m.text,
+                    ns=m.ns,
+                )
+                for m in msg.markers
+            ]
+            warnings = self.objects.apply(markers)
+            objects = self.objects.objects
+            stamp_msg = _ns(msg.markers[0].header.stamp)
+            stamp = self.stamps.stamp("objects", stamp_msg, time.time_ns())
+        except Exception as e:  # ConversionError and anything unforeseen: drop, never die
+            _warn("objects", "dropped a MarkerArray on %s: %s" % (self.params["objects_topic"], e))
+            return
+        for w in warnings:
+            _warn("marker", "objects: %s" % w)
+        self.scene_dirty = True
+        self._queue(lambda c: c.set_objects(objects, stamp_ns=stamp))
+
+    def _cue_stamp(self, modality: str, header: Any) -> int:
+        return self.stamps.stamp((self.person_id, modality), _ns(header.stamp), time.time_ns())
+
+    def on_point(self, msg: "PointStamped", modality: str) -> None:
+        try:
+            x, y = convert.point_cue(msg.header.frame_id, (msg.point.x, msg.point.y, msg.point.z), self.frames)
+            stamp = self._cue_stamp(modality, msg.header)
+        except Exception as e:
+            _warn(modality + " point", "dropped a %s point: %s" % (modality, e))
+            return
+        self.cues[modality] = (time.time_ns(), CueDisplay(modality, (x, y)))
+        send = "gaze_point" if modality == "gaze" else "pointing_point"
+        pid = self.person_id
+        self._queue(lambda c: getattr(c, send)(x, y, person_id=pid, stamp_ns=stamp))
+
+    def on_pose(self, msg: "PoseStamped", modality: str) -> None:
+        try:
+            q = msg.pose.orientation
+            pos = msg.pose.position
+            origin, direction = convert.pose_ray(
+                msg.header.frame_id, (pos.x, pos.y, pos.z), (q.x, q.y, q.z, q.w), self.frames
+            )
+            stamp = self._cue_stamp(modality, msg.header)
+        except Exception as e:
+            _warn(modality + " pose", "dropped a %s pose: %s" % (modality, e))
+            return
+        hit = convert.ray_hit(origin, direction)
+        self.cues[modality] = (time.time_ns(), CueDisplay(modality, hit, origin, direction))
+        send = "gaze_ray" if modality == "gaze" else "pointing_ray"
+        pid = self.person_id
+        self._queue(lambda c: getattr(c, send)(origin, direction, person_id=pid, stamp_ns=stamp))
+
+    # -- out: the main thread --------------------------------------------------------------------
+
+    def _stamp(self, ns: int) -> "rospy.Time":
+        if self.sim_time or ns <= 0:
+            return rospy.Time.now()
+        return rospy.Time(ns // 1_000_000_000, ns % 1_000_000_000)
+
+    def spin_once(self, wait: float = 0.0) -> None:
+        """Sends the queued input (waiting up to ``wait`` seconds for some), then publishes the new
+        referents, the newest field and the scene."""
+        deadline = time.monotonic() + wait
+        while True:
+            try:
+                job = self.work.get(timeout=max(deadline - time.monotonic(), 0.0)) if wait else self.work.get_nowait()
+            except queue.Empty:
+                break
+            try:
+                job(self.client)
+            except Exception as e:
+                _warn("client", "the client refused input: %s" % e)
+            if time.monotonic() >= deadline:
+                wait = 0.0
+        try:
+            self._publish_outputs()
+        except Exception as e:
+            _warn("outputs", "reading the daemon or publishing failed: %s" % e)
+
+    def _publish_outputs(self) -> None:
+        for ref in self.client.referents(timeout=0.0, person_id=self.person_id):
+            self.pub_referent.publish(String(data=convert.referent_json(ref, self.objects)))
+            oid = ref.object_id if ref.state == "recognized" else None
+            self.pub_object_id.publish(Int32(data=-1 if oid is None else int(oid)))
+            if oid != self.recognized_id:
+                self.recognized_id = oid
+                self.scene_dirty = True
+            obj = self.objects.get(oid)
+            if obj is not None:
+                look = PointStamped()
+                look.header.stamp = self._stamp(ref.stamp_ns)
+                look.header.frame_id = self.table_frame
+                look.point.x, look.point.y, look.point.z = obj[1], obj[2], 0.0
+                self.pub_look_at.publish(look)
+        connected = bool(self.client.daemon_connected)
+        if connected != self.daemon_seen:
+            self.daemon_seen = connected
+            if connected:
+                rospy.loginfo("orr_bridge: the orr-daemon on prefix %r is up" % self.params["service_prefix"])
+        if not connected:
+            _warn(
+                "daemon",
+                "no orr-daemon publishes on prefix %r (start `orr-daemon run --service-prefix %s`)"
+                % (self.params["service_prefix"], self.params["service_prefix"]),
+            )
+        field = self.client.latest_field(timeout=0.0)
+        if field is not None:
+            self.field = field
+            self._publish_field(*field)
+            self.scene_dirty = True
+        now = time.time_ns()
+        for modality, (t, _) in list(self.cues.items()):
+            if now - t > self.cue_display_ns:
+                del self.cues[modality]
+                self.scene_dirty = True
+        if self.scene_dirty:
+            self.scene_dirty = False
+            self._publish_scene()
+
+    def _publish_field(self, header: Any, u: Any) -> None:
+        g = convert.field_to_grid(header, u, *self.field_range)
+        msg = OccupancyGrid()
+        msg.header.stamp = self._stamp(header.stamp_ns)
+        msg.header.frame_id = self.table_frame
+        msg.info.map_load_time = msg.header.stamp
+        msg.info.resolution = g["resolution"]
+        msg.info.width = g["width"]
+        msg.info.height = g["height"]
+        msg.info.origin.position.x, msg.info.origin.position.y = g["origin"]
+        msg.info.origin.orientation.w = 1.0
+        msg.data = g["data"]
+        self.pub_field.publish(msg)
+
+    def _publish_scene(self) -> None:
+        levels: Dict[int, float] = {}
+        table = (2.0, 1.0)
+        if self.field is not None:
+            header, u = self.field
+            lo, hi = self.field_range
+            x0, x1, y0, y1 = header.extent
+            table = (x1 - x0, y1 - y0)
+            for oid, x, y, _, _ in self.objects.objects:
+                a = convert.activation_at(header, u, x, y)
+                if a is not None and math.isfinite(a):
+                    levels[oid] = min(max((a - lo) / (hi - lo), 0.0), 1.0)
+        specs = convert.scene_markers(
+            self.objects.objects,
+            levels,
+            self.recognized_id,
+            [c for _, c in sorted(self.cues.values(), key=lambda tc: tc[1].modality)],
+            table=table,
+        )
+        stamp = rospy.Time.now()
+        out = MarkerArray()
+        for s in specs:
+            m = Marker()
+            m.header.frame_id = self.table_frame
+            m.header.stamp = stamp
+            m.ns = s["ns"]
+            m.id = int(s["id"])
+            m.action = s.get("action", Marker.ADD)
+            if m.action == Marker.ADD:
+                m.type = s["type"]
+                m.pose.position.x, m.pose.position.y, m.pose.position.z = s["position"]
+                m.pose.orientation = Quaternion(0.0, 0.0, 0.0, 1.0)
+                m.scale.x, m.scale.y, m.scale.z = s["scale"]
+                m.color = ColorRGBA(*s["color"])
+                m.text = s.get("text", "")
+                m.points = [Point(*p) for p in s.get("points", [])]
+            out.markers.append(m)
+        self.pub_markers.publish(out)
+
+    def close(self) -> None:
+        for s in self.subs:
+            s.unregister()
+        self.client.close()
+
+
+def main(argv: Optional[Sequence[str]] = None) -> int:
+    """``python -m orr.ros [_param:=value ...]``: runs the node until ROS shuts it down."""
+    args = list(sys.argv if argv is None else argv)
+    if any(a in ("-h", "--help") for a in args[1:]):
+        print(__doc__.split("\n\n")[0] + "\n\nUsage: python -m orr.ros [_param:=value ...]\n\nParameters (private, ~name):")
+        for k, v in DEFAULTS.items():
+            print(f"  _{k}:={v!r}")
+        print("\nSee docs/ROS.md.")
+        return 0
+    if not HAVE_ROSPY:
+        print("orr.ros: rospy is not importable here; on Debian: apt-get install python3-rospy, and run "
+              "with /usr/bin/python3 or a venv made with `/usr/bin/python3 -m venv --system-site-packages` "
+              "(scripts/ros-setup.sh makes .venv-ros)", file=sys.stderr)
+        return 2
+    rospy.init_node(NODE_NAME, argv=args, anonymous=False, disable_signals=False)
+    try:
+        bridge = Bridge()
+    except (ValueError, TypeError) as e:  # a bad parameter
+        rospy.logfatal("orr_bridge: bad parameter: %s" % e)
+        return 2
+    except Exception as e:  # the client could not open the daemon's services
+        rospy.logfatal("orr_bridge: %s" % e)
+        return 1
+    try:
+        while not rospy.is_shutdown():
+            bridge.spin_once(wait=bridge.poll_period)
+    except rospy.ROSInterruptException:
+        pass
+    finally:
+        bridge.close()
+    return 0
