@@ -34,4 +34,6 @@ pub use method::{
     Angle, BaselineConfig, Bayes, BayesConfig, Debounce, FieldMethod, Method, MethodSpec, Nearest, Vote, VoteConfig,
     nearest_object, ray_angle_rad,
 };
-pub use sweep::{NOISE_SCALES, Variant, field_variants, person_variants, sweep, sweep_tasks};
+pub use sweep::{
+    NOISE_SCALES, Variant, field_variants, person_variants, round_one_preset, sweep, sweep_tasks, tuned_variants,
+};

@@ -1,7 +1,6 @@
 //! The field presets compared and the list of methods of the main evaluation.
 
-use dnf_core::{KernelSpec, Length};
-use orr_core::{GAZE, POINTING, RecognizerConfig, VarianceMode};
+use orr_core::{Normalization, RecognizerConfig, VarianceMode};
 
 use crate::MethodSpec;
 
@@ -10,34 +9,49 @@ pub fn paper() -> RecognizerConfig {
     RecognizerConfig::paper()
 }
 
-/// The preset the sweep recommends (see docs/EVALUATION.md for the evidence): the paper preset with
+/// The preset the search recommends (`configs/tuned.toml`; evidence in docs/EVALUATION.md): the paper preset with
 ///
-/// - the variances swapped to the text's reading (gaze 0.06 m^2, broader than pointing 0.03 m^2) and used as floors
-///   under the variance derived from each ray's length and incidence (`variance_mode = "derived"`);
-/// - a slower, more integrating field: `tau_secs` 0.5 (paper 0.2), `c_mem` 0.5 (paper 0.2);
-/// - the Eq. 2 kernel at sigma = 1.0 cells (paper 0.7);
-/// - object map amplitude 1.25 (paper 1.0), so a gaze hit that lands beyond the object still lifts the field over
-///   its threshold (1.5 is too much: the peak then spills onto a neighbour 5 cm away even without noise).
+/// - divisive normalisation of the attention map (`attention.normalization = "divisive"`, beyond the paper) with a
+///   semi-saturation constant of 0.01, so the most attended object gets a full-strength stimulus even when the
+///   undershooting head puts the gaze hits ~0.38 m beyond it;
+/// - resting level `field.h` -0.35 (paper -0.05): with the stimulus now near 1, a lower resting level makes a peak
+///   depend on its input (self-stabilised) instead of sustaining itself on the first, often wrong, object;
+/// - `field.tau_secs` 0.8 (paper 0.2): the field integrates the noisy cues over about a second before it commits;
+/// - hit-point variances derived from each ray's length and incidence (`variance_mode = "derived"`, the paper's
+///   Table I values kept as floors).
 ///
-/// Chosen on the sweep's trials (seed 2), reported on the run's (seed 1).
+/// Kernel (Eq. 2, sigma 0.7 cells), `c_mem`, object amplitude and `n_consecutive` stay the paper's. Chosen on the
+/// sweep's trials (seed 2), reported on the run's (seed 1).
 pub fn tuned() -> RecognizerConfig {
     let mut c = RecognizerConfig::paper();
-    c.modalities[GAZE].variance_m2 = 0.06;
-    c.modalities[POINTING].variance_m2 = 0.03;
+    c.attention.normalization = Normalization::Divisive;
+    c.attention.semi_saturation = 0.01;
+    c.field.h = -0.35;
+    c.field.tau_secs = 0.8;
     for m in &mut c.modalities {
         m.variance_mode = VarianceMode::Derived;
     }
-    c.field.tau_secs = 0.5;
-    c.field.c_mem = 0.5;
-    c.kernel = KernelSpec::PaperEq2 { sigma: Length::Cells(1.0) };
-    c.objects.amplitude = 1.25;
     c
 }
 
-/// The methods of the main evaluation, in table order: the field with the paper and the tuned presets, then the
-/// four baselines.
+/// The tuned preset made faster, to show the trade-off between robustness and time to recognition:
+/// `field.tau_secs` 0.6 and `recognition.n_consecutive` 1 (the self-stabilised field hardly flickers, so the
+/// n-consecutive rule buys little on top of it).
+pub fn tuned_fast() -> RecognizerConfig {
+    let mut c = tuned();
+    c.field.tau_secs = 0.6;
+    c.recognition.n_consecutive = 1;
+    c
+}
+
+/// The methods of the main evaluation, in table order: the field with the paper, the tuned and the fast tuned
+/// presets, then the four baselines.
 pub fn compared_methods() -> Vec<MethodSpec> {
-    let mut m = vec![MethodSpec::field("field (paper)", paper()), MethodSpec::field("field (tuned)", tuned())];
+    let mut m = vec![
+        MethodSpec::field("field (paper)", paper()),
+        MethodSpec::field("field (tuned)", tuned()),
+        MethodSpec::field("field (fast)", tuned_fast()),
+    ];
     m.extend(MethodSpec::baselines());
     m
 }

@@ -103,12 +103,26 @@ pub fn summary_csv(eval: &Evaluation) -> String {
     s
 }
 
-/// `ttr.csv`: every time to recognition, one row per recognised reference.
+/// `ttr.csv`: the distribution of the times to recognition, one row per method, condition and distinct time with
+/// how many recognised references took it. Times fall on the 0.1 s ticks, so this is every time, losslessly, in a
+/// file a hundred times smaller than one row per reference; `trials` is the number of references of the condition
+/// (the counts sum to the recognised ones).
 pub fn ttr_csv(eval: &Evaluation) -> String {
-    let mut s = String::from("method,condition,ttr_s\n");
+    let mut s = String::from("method,condition,trials,ttr_s,count\n");
     for cell in &eval.cells {
-        for t in &cell.ttr_secs {
-            let _ = writeln!(s, "{},{},{t:.3}", csv_field(&cell.method), csv_field(&condition_label(&cell.condition)));
+        // Milliseconds: the times are whole ticks, so rounding to 1 ms merges only equal times.
+        let mut ms: Vec<i64> = cell.ttr_secs.iter().map(|t| (t * 1e3).round() as i64).collect();
+        ms.sort_unstable();
+        for group in ms.chunk_by(|a, b| a == b) {
+            let _ = writeln!(
+                s,
+                "{},{},{},{:.3},{}",
+                csv_field(&cell.method),
+                csv_field(&condition_label(&cell.condition)),
+                cell.success.n,
+                group[0] as f64 * 1e-3,
+                group.len()
+            );
         }
     }
     s

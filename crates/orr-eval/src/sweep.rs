@@ -3,7 +3,7 @@
 
 use dnf_core::{KernelSpec, Length};
 use indicatif::ProgressBar;
-use orr_core::{GAZE, POINTING, RecognizerConfig};
+use orr_core::{GAZE, Normalization, POINTING, RecognizerConfig, VarianceMode};
 use orr_sim::PersonParams;
 
 use crate::{Cell, EvalError, Evaluation, MethodSpec, evaluate, presets};
@@ -11,8 +11,8 @@ use crate::{Cell, EvalError, Evaluation, MethodSpec, evaluate, presets};
 /// One field variant of the sweep.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Variant {
-    /// Which parameter is varied: `kernel`, `n_consecutive`, `variances`, `cue_timeout`, `tuned`, `noise_scale`,
-    /// `person`.
+    /// Which parameter is varied: `kernel`, `n_consecutive`, `variances`, `cue_timeout`, `normalization`, `tau`,
+    /// `tuned`, `noise_scale`, `person`.
     pub group: &'static str,
     /// The value as a label, e.g. `sigma 0.7 cells`.
     pub label: String,
@@ -71,31 +71,69 @@ pub fn field_variants() -> Vec<(&'static str, String, RecognizerConfig)> {
         let mark = if t == 1.0 { " (paper)" } else { "" };
         out.push(("cue_timeout", format!("timeout {t} s{mark}"), c));
     }
+    out.push(("normalization", "none (paper)".into(), paper()));
+    for s in [0.01, 0.02, 0.05, 0.1, 0.2] {
+        let mut c = paper();
+        c.attention.normalization = Normalization::Divisive;
+        c.attention.semi_saturation = s;
+        out.push(("normalization", format!("divisive, c {s}"), c));
+    }
+    for t in [0.1, 0.2, 0.5, 0.8] {
+        let mut c = paper();
+        c.field.tau_secs = t;
+        let mark = if t == 0.2 { " (paper)" } else { "" };
+        out.push(("tau", format!("tau {t} s{mark}"), c));
+    }
     out
 }
 
-/// The tuned preset and what each of its changes is worth: `(label, config)`.
+/// The preset recommended by the first round of the evaluation (kept for comparison): swapped variances used as
+/// floors under derived ones, `tau_secs` 0.5, `c_mem` 0.5, kernel sigma 1.0 cells, object amplitude 1.25.
+pub fn round_one_preset() -> RecognizerConfig {
+    let mut c = RecognizerConfig::paper();
+    c.modalities[GAZE].variance_m2 = 0.06;
+    c.modalities[POINTING].variance_m2 = 0.03;
+    for m in &mut c.modalities {
+        m.variance_mode = VarianceMode::Derived;
+    }
+    c.field.tau_secs = 0.5;
+    c.field.c_mem = 0.5;
+    c.kernel = KernelSpec::PaperEq2 { sigma: Length::Cells(1.0) };
+    c.objects.amplitude = 1.25;
+    c
+}
+
+/// The tuned preset, each of its changes undone or moved, the fast preset and the first round's preset:
+/// `(label, config)`.
 pub fn tuned_variants() -> Vec<(String, RecognizerConfig)> {
     let t = presets::tuned;
     let mut out = vec![("tuned preset".to_owned(), t())];
-    let mut c = t();
-    c.objects.amplitude = 1.0;
-    out.push(("tuned, amplitude 1.0".into(), c));
-    let mut c = t();
-    c.objects.amplitude = 1.5;
-    out.push(("tuned, amplitude 1.5".into(), c));
-    let mut c = t();
-    c.kernel = KernelSpec::PaperEq2 { sigma: Length::Cells(0.7) };
-    out.push(("tuned, kernel 0.7 cells".into(), c));
-    let mut c = t();
-    c.field.tau_secs = 0.2;
-    c.field.c_mem = 0.2;
-    out.push(("tuned, tau 0.2 s, c_mem 0.2".into(), c));
-    let mut c = t();
-    for m in &mut c.modalities {
-        m.variance_mode = orr_core::VarianceMode::Fixed;
+    let mut push = |label: &str, f: &dyn Fn(&mut RecognizerConfig)| {
+        let mut c = t();
+        f(&mut c);
+        out.push((format!("tuned, {label}"), c));
+    };
+    push("normalization none", &|c| c.attention.normalization = Normalization::None);
+    push("c 0.05", &|c| c.attention.semi_saturation = 0.05);
+    push("c 0.2", &|c| c.attention.semi_saturation = 0.2);
+    for h in [-0.05, -0.2, -0.3, -0.4] {
+        push(&format!("h {h}"), &move |c| c.field.h = h);
     }
-    out.push(("tuned, fixed variances".into(), c));
+    for tau in [0.2, 0.4, 0.6, 1.0] {
+        push(&format!("tau {tau} s"), &move |c| c.field.tau_secs = tau);
+    }
+    push("fixed variances", &|c| c.modalities.iter_mut().for_each(|m| m.variance_mode = VarianceMode::Fixed));
+    push("floors 0.06 gaze, 0.03 pointing", &|c| {
+        c.modalities[GAZE].variance_m2 = 0.06;
+        c.modalities[POINTING].variance_m2 = 0.03;
+    });
+    push("kernel 1.0 cells", &|c| c.kernel = KernelSpec::PaperEq2 { sigma: Length::Cells(1.0) });
+    push("c_mem 0.5", &|c| c.field.c_mem = 0.5);
+    for n in [1, 2, 5] {
+        push(&format!("n {n}"), &move |c| c.recognition.n_consecutive = n);
+    }
+    out.push(("fast preset (tuned, tau 0.6 s, n 1)".into(), presets::tuned_fast()));
+    out.push(("round-1 preset".into(), round_one_preset()));
     out
 }
 

@@ -228,5 +228,15 @@ fn command_smoke_run_writes_tables_csv_and_plots() {
         assert!(meta.len() > 0, "{f} is empty");
     }
     let csv = std::fs::read_to_string(dir.path().join("summary.csv")).unwrap();
-    assert_eq!(csv.lines().count(), 1 + 6 * 4);
+    assert_eq!(csv.lines().count(), 1 + presets::compared_methods().len() * 4);
+}
+
+#[test]
+fn ttr_csv_counts_every_recognised_reference_once() {
+    let methods = presets::compared_methods();
+    let eval = evaluate(&PersonParams::default(), &methods, 6, 13, &ProgressBar::hidden()).unwrap();
+    let csv = report::ttr_csv(&eval);
+    let counted: usize = csv.lines().skip(1).map(|l| l.rsplit(',').next().unwrap().parse::<usize>().unwrap()).sum();
+    let recognised: usize = eval.cells.iter().map(|c| c.ttr_secs.len()).sum();
+    assert_eq!(counted, recognised);
 }
