@@ -7,12 +7,13 @@ use rand_distr::{Distribution, StandardNormal};
 use crate::conv::{Border, ConvPlan, ConvScratch, Engine};
 use crate::params::sigmoid_into;
 use crate::readout::{self, Peak};
+use crate::simd;
 use crate::{DnfError, FieldParams, Grid, Kernel};
 
 /// A 2-D dynamic neural field with a memory field (Eq. 1, 3 and 4 of the paper).
 ///
 /// The field owns its state and scratch buffers; [`Field::step`] never allocates.
-#[derive(Debug)]
+#[derive(Debug, Clone)]
 pub struct Field {
     grid: Grid,
     params: FieldParams,
@@ -89,6 +90,16 @@ impl Field {
         let (a, a_mem) = ((dt / p.tau_secs) as f32, (dt / p.tau_mem_secs) as f32);
         let (h, c_mem) = (p.h as f32, p.c_mem as f32);
         let noise_gain = (p.noise_q * dt.sqrt() / p.tau_secs) as f32;
+        let euler = |glob: f32| simd::Euler {
+            a,
+            a_mem,
+            h,
+            c_mem,
+            glob,
+            noise_gain,
+            beta: p.beta as f32,
+            theta: p.theta as f32,
+        };
         for _ in 0..p.substeps {
             self.plan.convolve(&self.output, &mut self.lateral, &mut self.scratch);
             let glob = if p.c_glob > 0.0 {
@@ -101,13 +112,16 @@ impl Field {
                     *v = StandardNormal.sample(&mut self.rng);
                 }
             }
-            let cells = self.u.iter_mut().zip(&mut self.u_mem).zip(&self.output).zip(&self.lateral);
-            for (i, (((u, m), &f), &l)) in cells.enumerate() {
-                let du = a * (-*u + h + stimulus[i] + l - glob + c_mem * *m) + noise_gain * self.noise[i];
-                *m += a_mem * (-*m + f);
-                *u += du;
-            }
-            self.refresh_output();
+            // One fused pass: both fields from the same old state, then f(u) of the new u.
+            let state = simd::State {
+                u: &mut self.u,
+                u_mem: &mut self.u_mem,
+                output: &mut self.output,
+                lateral: &self.lateral,
+                stimulus,
+                noise: &self.noise,
+            };
+            simd::euler_sigmoid(state, euler(glob));
         }
         Ok(())
     }
@@ -116,6 +130,9 @@ impl Field {
         let (rows, cols) = (self.grid.rows, self.grid.cols);
         if values.len() != rows * cols {
             return Err(DnfError::ShapeMismatch { what, got: values.len(), expected: rows * cols, rows, cols });
+        }
+        if simd::all_finite(values) {
+            return Ok(());
         }
         if let Some(i) = values.iter().position(|v| !v.is_finite()) {
             return Err(DnfError::NonFinite { what, row: i / cols, col: i % cols, value: values[i] });

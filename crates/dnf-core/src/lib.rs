@@ -29,6 +29,7 @@ mod grid;
 mod kernel;
 mod params;
 mod readout;
+mod simd;
 
 pub use conv::reference;
 pub use conv::{Border, ConvPlan, ConvScratch, CostEstimate, Engine, PARALLEL_MIN_WORK, SEPARABLE_TOLERANCE};

@@ -94,7 +94,8 @@ pub fn fast_exp(x: f32) -> f32 {
     // Round to nearest with the 1.5 * 2^23 trick: plain SSE2 arithmetic, no libm call, so it vectorises.
     const ROUND: f32 = 12_582_912.0;
     let x = x.clamp(-87.3, 88.3);
-    let n = (x * LOG2E + ROUND) - ROUND;
+    let t = x * LOG2E + ROUND;
+    let n = t - ROUND;
     let r = x - n * LN2_HI - n * LN2_LO;
     // Plain multiply-adds (not `mul_add`, which is a libm call without the FMA target feature).
     let p = 1.987_569_1e-4_f32;
@@ -104,13 +105,12 @@ pub fn fast_exp(x: f32) -> f32 {
     let p = p * r + 1.666_666_5e-1;
     let p = p * r + 5e-1;
     let e_r = p * r * r + r + 1.0;
-    let scale = f32::from_bits(((n as i32 + 127) as u32) << 23);
+    // 2^n from the bits of `t` (1.5 * 2^23 + n holds n in its low mantissa bits): integer lanes, no conversion.
+    let scale = f32::from_bits(t.to_bits().wrapping_sub(ROUND.to_bits()).wrapping_add(127) << 23);
     e_r * scale
 }
 
 /// Writes `f(u) = 1 / (1 + exp(-beta (u - theta)))` of every `u` into `out`.
 pub(crate) fn sigmoid_into(u: &[f32], beta: f32, theta: f32, out: &mut [f32]) {
-    for (o, &x) in out.iter_mut().zip(u) {
-        *o = 1.0 / (1.0 + fast_exp(-beta * (x - theta)));
-    }
+    crate::simd::sigmoid(u, beta, theta, out);
 }

@@ -25,13 +25,10 @@ pub struct Peak {
 /// If `values` is empty.
 pub fn argmax(values: &[f32]) -> (usize, f32) {
     assert!(!values.is_empty(), "argmax of an empty slice");
-    let mut best = (0, values[0]);
-    for (i, &v) in values.iter().enumerate().skip(1) {
-        if v > best.1 {
-            best = (i, v);
-        }
-    }
-    best
+    // The maximum by a vectorised scan, then its first index: the same answer as a sequential `>` scan.
+    let max = crate::simd::max_value(values);
+    let index = values.iter().position(|&v| v == max).unwrap_or(0);
+    (index, values[index])
 }
 
 /// The most active unit of `values` on `grid`.
@@ -56,14 +53,9 @@ pub fn softmax(values: &[f32], temperature: f32, out: &mut [f32]) {
     if values.is_empty() {
         return;
     }
-    let max = argmax(values).1;
-    let mut sum = 0.0_f64;
-    for (o, &v) in out.iter_mut().zip(values) {
-        *o = crate::params::fast_exp((v - max) / temperature);
-        sum += f64::from(*o);
-    }
-    let inv = (1.0 / sum) as f32;
-    out.iter_mut().for_each(|o| *o *= inv);
+    let max = crate::simd::max_value(values);
+    let sum = crate::simd::exp_shifted(values, max, temperature, out);
+    crate::simd::scale((1.0 / sum) as f32, out);
 }
 
 /// Local maxima of `values` (a cell not below any of its 8 neighbours and above those before it in

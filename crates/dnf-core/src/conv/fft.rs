@@ -9,9 +9,12 @@ use realfft::num_complex::Complex;
 use realfft::{ComplexToReal, RealFftPlanner, RealToComplex};
 use rustfft::FftPlanner;
 
-use super::{Border, ConvScratch};
+use rayon::prelude::*;
+
+use super::{Border, ConvScratch, PARALLEL_MIN_WORK};
 use crate::Kernel;
 
+#[derive(Clone)]
 pub(super) struct Fft {
     rows: usize,
     cols: usize,
@@ -23,7 +26,12 @@ pub(super) struct Fft {
     c2r: Arc<dyn ComplexToReal<f32>>,
     col_fwd: Arc<dyn rustfft::Fft<f32>>,
     col_inv: Arc<dyn rustfft::Fft<f32>>,
+    /// Row and column passes split over rayon threads (large transforms only).
+    parallel: bool,
 }
+
+/// At most this many threads share one transform.
+const MAX_LANES: usize = 8;
 
 impl std::fmt::Debug for Fft {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
@@ -36,25 +44,38 @@ impl std::fmt::Debug for Fft {
     }
 }
 
-/// The smallest length `>= n` whose prime factors are 2, 3, 5 and 7 (fast for rustfft).
-fn smooth(n: usize) -> usize {
-    (n.max(1)..)
-        .find(|&m| {
-            let mut m = m;
-            for p in [2, 3, 5, 7] {
-                while m % p == 0 {
-                    m /= p;
-                }
-            }
-            m == 1
-        })
-        .unwrap_or(n)
+/// Relative cost of an FFT of length `n` (`n log2 n` times a penalty per factor 5 or 7), or `None` if `n` has a
+/// prime factor above 7.
+///
+/// rustfft has hand-written AVX butterflies and radix-2/3 mixed-radix steps that make lengths of the form
+/// `2^a 3^b` about twice as fast per point as lengths with factors 5 or 7 (measured on the benches' machine: 32
+/// points 0.41 ns/point against 30 points 1.36; 256 real points 0.87 against 252 points 1.67); the penalties
+/// below make the choice prefer them when the padding they cost is small.
+fn fft_cost(n: usize) -> Option<f64> {
+    let mut m = n;
+    let mut penalty = 1.0;
+    for (p, extra) in [(2, 0.0), (3, 0.0), (5, 0.3), (7, 0.6)] {
+        while m.is_multiple_of(p) {
+            m /= p;
+            penalty += extra;
+        }
+    }
+    (m == 1).then(|| n as f64 * (n as f64).log2().max(1.0) * penalty)
+}
+
+/// The length `>= n` (up to 1.5 n, factors 2, 3, 5, 7 only) of the smallest [`fft_cost`].
+fn fast_len(n: usize) -> usize {
+    let n = n.max(1);
+    (n..=n + n / 2 + 2)
+        .filter_map(|m| fft_cost(m).map(|c| (m, c)))
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+        .map_or(n, |(m, _)| m)
 }
 
 /// Transform sizes `(fr, fc)` for a shape, kernel and border.
 pub(super) fn sizes(rows: usize, cols: usize, kernel: &Kernel, border: Border) -> (usize, usize) {
     match border {
-        Border::Zero => (smooth(rows + kernel.radius_rows()), smooth(cols + kernel.radius_cols())),
+        Border::Zero => (fast_len(rows + kernel.radius_rows()), fast_len(cols + kernel.radius_cols())),
         Border::Periodic => (rows, cols),
     }
 }
@@ -75,6 +96,8 @@ impl Fft {
             c2r: rplanner.plan_fft_inverse(fc),
             col_fwd: cplanner.plan_fft_forward(fr),
             col_inv: cplanner.plan_fft_inverse(fr),
+            // Same unit as the other engines' threshold: about 8 n log2 n multiply-adds per convolution.
+            parallel: 8.0 * (fr * fc) as f64 * ((fr * fc) as f64).log2() >= PARALLEL_MIN_WORK as f64,
         };
         // The kernel wrapped into fr x fc (offsets modulo the size: exact for periodic borders of any kernel size).
         let mut wrapped = vec![0.0_f32; fr * fc];
@@ -105,6 +128,12 @@ impl Fft {
             transposed: vec![Complex::default(); h * self.fr],
             fft_scratch: vec![Complex::default(); len.max(col)],
             row: vec![0.0; self.fc],
+            lanes: if self.parallel {
+                let lanes = rayon::current_num_threads().clamp(1, MAX_LANES);
+                vec![(vec![0.0; self.fc], vec![Complex::default(); len.max(col)]); lanes]
+            } else {
+                Vec::new()
+            },
         }
     }
 
@@ -126,48 +155,136 @@ impl Fft {
                 spec.fill(Complex::default());
             }
         }
-        transpose(&s.spectrum, &mut s.transposed, self.fr, h);
+        transpose(&s.spectrum, &mut s.transposed, (self.fr, h), self.fr);
         self.col_fwd.process_with_scratch(&mut s.transposed, &mut s.fft_scratch);
     }
 
     pub(super) fn run(&self, input: &[f32], output: &mut [f32], s: &mut ConvScratch) {
-        let h = self.fc / 2 + 1;
-        // Forward rows of the input, zero-extended to fc columns.
-        for r in 0..self.fr {
-            let spec = &mut s.spectrum[r * h..(r + 1) * h];
-            if r < self.rows {
-                s.row[..self.cols].copy_from_slice(&input[r * self.cols..(r + 1) * self.cols]);
-                s.row[self.cols..].fill(0.0);
-                let _ = self.r2c.process_with_scratch(&mut s.row, spec, &mut s.fft_scratch);
-            } else {
-                spec.fill(Complex::default());
-            }
+        if self.parallel && !s.lanes.is_empty() {
+            return self.run_parallel(input, output, s);
         }
-        transpose(&s.spectrum, &mut s.transposed, self.fr, h);
+        let h = self.fc / 2 + 1;
+        // Rows at and below `rows` are zero: only the first `rows` spectra are computed and transposed, the
+        // rest of each column is zero-filled.
+        for r in 0..self.rows {
+            let spec = &mut s.spectrum[r * h..(r + 1) * h];
+            s.row[..self.cols].copy_from_slice(&input[r * self.cols..(r + 1) * self.cols]);
+            s.row[self.cols..].fill(0.0);
+            let _ = self.r2c.process_with_scratch(&mut s.row, spec, &mut s.fft_scratch);
+        }
+        transpose(&s.spectrum, &mut s.transposed, (self.rows, h), self.fr);
         self.col_fwd.process_with_scratch(&mut s.transposed, &mut s.fft_scratch);
         for (z, k) in s.transposed.iter_mut().zip(&self.kernel_t) {
             *z *= k;
         }
         self.col_inv.process_with_scratch(&mut s.transposed, &mut s.fft_scratch);
-        transpose(&s.transposed, &mut s.spectrum, h, self.fr);
+        // Only the first `rows` output rows are kept: transpose just those.
+        transpose_prefix(&s.transposed, &mut s.spectrum, (h, self.fr), self.rows);
         for r in 0..self.rows {
             let spec = &mut s.spectrum[r * h..(r + 1) * h];
-            // The DC and Nyquist bins of a real signal's spectrum are real; drop rounding noise so c2r accepts them.
-            spec[0].im = 0.0;
-            if self.fc.is_multiple_of(2) {
-                spec[h - 1].im = 0.0;
-            }
-            let _ = self.c2r.process_with_scratch(spec, &mut s.row, &mut s.fft_scratch);
+            self.inverse_row(spec, &mut s.row, &mut s.fft_scratch);
             output[r * self.cols..(r + 1) * self.cols].copy_from_slice(&s.row[..self.cols]);
+        }
+    }
+
+    /// The inverse real FFT of one spectrum row into `row`.
+    fn inverse_row(&self, spec: &mut [Complex<f32>], row: &mut [f32], scratch: &mut [Complex<f32>]) {
+        let h = spec.len();
+        // The DC and Nyquist bins of a real signal's spectrum are real; drop rounding noise so c2r accepts them.
+        spec[0].im = 0.0;
+        if self.fc.is_multiple_of(2) {
+            spec[h - 1].im = 0.0;
+        }
+        let _ = self.c2r.process_with_scratch(spec, row, scratch);
+    }
+
+    /// [`Fft::run`] with the row passes and the column passes (forward, product, inverse) split into one
+    /// contiguous block per lane, each lane with its own buffers: the same transforms, so the same result.
+    fn run_parallel(&self, input: &[f32], output: &mut [f32], s: &mut ConvScratch) {
+        let h = self.fc / 2 + 1;
+        let lanes = s.lanes.len();
+        let (rows, cols) = (self.rows, self.cols);
+        let rows_per = rows.div_ceil(lanes);
+        s.spectrum[..rows * h].par_chunks_mut(rows_per * h).zip(s.lanes.par_iter_mut()).enumerate().for_each(
+            |(k, (block, (row, scratch)))| {
+                for (j, spec) in block.chunks_exact_mut(h).enumerate() {
+                    let r = k * rows_per + j;
+                    row[..cols].copy_from_slice(&input[r * cols..(r + 1) * cols]);
+                    row[cols..].fill(0.0);
+                    let _ = self.r2c.process_with_scratch(row, spec, scratch);
+                }
+            },
+        );
+        transpose(&s.spectrum, &mut s.transposed, (rows, h), self.fr);
+        let cols_per = h.div_ceil(lanes);
+        s.transposed
+            .par_chunks_mut(cols_per * self.fr)
+            .zip(self.kernel_t.par_chunks(cols_per * self.fr))
+            .zip(s.lanes.par_iter_mut())
+            .for_each(|((block, kernel), (_, scratch))| {
+                self.col_fwd.process_with_scratch(block, scratch);
+                for (z, k) in block.iter_mut().zip(kernel) {
+                    *z *= k;
+                }
+                self.col_inv.process_with_scratch(block, scratch);
+            });
+        transpose_prefix(&s.transposed, &mut s.spectrum, (h, self.fr), rows);
+        s.spectrum[..rows * h]
+            .par_chunks_mut(rows_per * h)
+            .zip(output.par_chunks_mut(rows_per * cols))
+            .zip(s.lanes.par_iter_mut())
+            .for_each(|((block, out), (row, scratch))| {
+                for (spec, o) in block.chunks_exact_mut(h).zip(out.chunks_exact_mut(cols)) {
+                    self.inverse_row(spec, row, scratch);
+                    o.copy_from_slice(&row[..cols]);
+                }
+            });
+    }
+}
+
+/// Tile edge of the transposes: 8 x 8 complex values (512 bytes) stay in L1 and the loops have constant bounds.
+const TILE: usize = 8;
+
+/// The first `rows` rows of `src` (`rows x cols` of a `cols`-wide array) transposed into `dst` (`cols` rows of
+/// `dst_cols` values); entries `rows..dst_cols` of every `dst` row are zeroed.
+fn transpose(src: &[Complex<f32>], dst: &mut [Complex<f32>], (rows, cols): (usize, usize), dst_cols: usize) {
+    debug_assert!(src.len() >= rows * cols && dst.len() >= cols * dst_cols && rows <= dst_cols);
+    tiles(src, cols, dst, dst_cols, (rows, cols));
+    if rows < dst_cols {
+        for d in dst.chunks_exact_mut(dst_cols).take(cols) {
+            d[rows..].fill(Complex::default());
         }
     }
 }
 
-/// `dst (cols x rows) = src (rows x cols)` transposed.
-fn transpose(src: &[Complex<f32>], dst: &mut [Complex<f32>], rows: usize, cols: usize) {
-    for r in 0..rows {
-        for c in 0..cols {
-            dst[c * rows + r] = src[r * cols + c];
+/// The first `keep` columns of `src` (`rows x cols`) transposed into `dst` (`keep` rows of `rows` values).
+fn transpose_prefix(src: &[Complex<f32>], dst: &mut [Complex<f32>], (rows, cols): (usize, usize), keep: usize) {
+    debug_assert!(src.len() >= rows * cols && dst.len() >= keep * rows && keep <= cols);
+    tiles(src, cols, dst, rows, (rows, keep));
+}
+
+/// `dst[c * dst_stride + r] = src[r * src_stride + c]` for `r < rows`, `c < cols`, tile by tile.
+fn tiles(
+    src: &[Complex<f32>],
+    src_stride: usize,
+    dst: &mut [Complex<f32>],
+    dst_stride: usize,
+    (rows, cols): (usize, usize),
+) {
+    let mut tile = [[Complex::<f32>::default(); TILE]; TILE];
+    for r0 in (0..rows).step_by(TILE) {
+        let bh = TILE.min(rows - r0);
+        for c0 in (0..cols).step_by(TILE) {
+            let bw = TILE.min(cols - c0);
+            for (i, line) in src[r0 * src_stride + c0..].chunks(src_stride).take(bh).enumerate() {
+                for (j, &v) in line[..bw].iter().enumerate() {
+                    tile[j][i] = v;
+                }
+            }
+            for (j, t) in tile.iter().take(bw).enumerate() {
+                let start = (c0 + j) * dst_stride + r0;
+                dst[start..start + bh].copy_from_slice(&t[..bh]);
+            }
         }
     }
 }

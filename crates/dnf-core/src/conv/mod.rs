@@ -45,7 +45,7 @@ pub const SEPARABLE_TOLERANCE: f64 = 1e-6;
 pub const PARALLEL_MIN_WORK: usize = 1 << 21;
 
 /// What is precomputed for convolving one grid shape with one kernel: immutable, `Send + Sync`.
-#[derive(Debug)]
+#[derive(Debug, Clone)]
 pub struct ConvPlan {
     rows: usize,
     cols: usize,
@@ -55,7 +55,7 @@ pub struct ConvPlan {
     imp: Imp,
 }
 
-#[derive(Debug)]
+#[derive(Debug, Clone)]
 enum Imp {
     Direct(direct::Direct),
     Separable(separable::Separable),
@@ -63,7 +63,7 @@ enum Imp {
 }
 
 /// Scratch buffers of one plan; owned by whoever steps, so a convolution never allocates.
-#[derive(Debug)]
+#[derive(Debug, Clone)]
 pub struct ConvScratch {
     padded: Vec<f32>,
     tmp: Vec<f32>,
@@ -71,6 +71,8 @@ pub struct ConvScratch {
     transposed: Vec<realfft::num_complex::Complex<f32>>,
     fft_scratch: Vec<realfft::num_complex::Complex<f32>>,
     row: Vec<f32>,
+    /// Per-thread row buffer and FFT scratch of a parallel FFT plan (empty otherwise).
+    lanes: Vec<(Vec<f32>, Vec<realfft::num_complex::Complex<f32>>)>,
 }
 
 /// Estimated cost of each engine for a shape (arbitrary units, comparable with each other).
@@ -153,6 +155,7 @@ impl ConvPlan {
             transposed: Vec::new(),
             fft_scratch: Vec::new(),
             row: Vec::new(),
+            lanes: Vec::new(),
         };
         match &self.imp {
             Imp::Direct(_) => s.padded = vec![0.0; self.padded_len()],

@@ -5,8 +5,9 @@ use rayon::prelude::*;
 
 use super::{PARALLEL_MIN_WORK, SEPARABLE_TOLERANCE};
 use crate::Kernel;
+use crate::simd::multiversion;
 
-#[derive(Debug)]
+#[derive(Debug, Clone)]
 pub(super) struct Separable {
     /// Per rank: (column factor of length kernel rows, row factor of length kernel cols), both flipped.
     factors: Vec<(Vec<f32>, Vec<f32>)>,
@@ -58,22 +59,10 @@ impl Separable {
         output.fill(0.0);
         for (colf, rowf) in &self.factors {
             // Horizontal pass over every padded row into tmp (padded rows x cols).
-            let hpass = |p: usize, t: &mut [f32]| {
-                t.fill(0.0);
-                let prow = &padded[p * pc..(p + 1) * pc];
-                for (b, &w) in rowf.iter().enumerate() {
-                    for (o, &x) in t.iter_mut().zip(&prow[b..b + cols]) {
-                        *o += w * x;
-                    }
-                }
-            };
+            let hpass = |p: usize, t: &mut [f32]| hpass_row(rowf, &padded[p * pc..(p + 1) * pc], t);
             // Vertical pass: each output row adds scaled tmp rows.
             let vpass = |i: usize, out: &mut [f32], tmp: &[f32]| {
-                for (a, &w) in colf.iter().enumerate() {
-                    for (o, &x) in out.iter_mut().zip(&tmp[(i + a) * cols..(i + a + 1) * cols]) {
-                        *o += w * x;
-                    }
-                }
+                vpass_row(colf, &tmp[i * cols..(i + colf.len()) * cols], out);
             };
             if parallel {
                 tmp.par_chunks_mut(cols).enumerate().for_each(|(p, t)| hpass(p, t));
@@ -83,6 +72,30 @@ impl Separable {
                 tmp.chunks_mut(cols).enumerate().for_each(|(p, t)| hpass(p, t));
                 let tmp = &*tmp;
                 output.chunks_mut(cols).enumerate().for_each(|(i, out)| vpass(i, out, tmp));
+            }
+        }
+    }
+}
+
+multiversion! {
+    /// `t[j] = sum_b rowf[b] prow[b + j]` (contiguous axpys).
+    fn hpass_row(rowf: &[f32], prow: &[f32], t: &mut [f32]) {
+        let cols = t.len();
+        t.fill(0.0);
+        for (b, &w) in rowf.iter().enumerate() {
+            for (o, &x) in t.iter_mut().zip(&prow[b..b + cols]) {
+                *o += w * x;
+            }
+        }
+    }
+}
+
+multiversion! {
+    /// `out[j] += sum_a colf[a] window[a * cols + j]`, `window` starting at the output row's first tmp row.
+    fn vpass_row(colf: &[f32], window: &[f32], out: &mut [f32]) {
+        for (&w, trow) in colf.iter().zip(window.chunks_exact(out.len())) {
+            for (o, &x) in out.iter_mut().zip(trow) {
+                *o += w * x;
             }
         }
     }

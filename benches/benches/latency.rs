@@ -1,0 +1,216 @@
+//! Cue-to-referent latency through the real `orr-daemon` over iceoryx2: a publisher sends a pointing cue and
+//! notifies the cue event service, the daemon wakes on the event, takes the cue in and publishes referents at
+//! its next tick, a subscriber here receives them. A custom loop (not criterion) that prints a distribution.
+//!
+//! Two latencies per round trip:
+//! - `cue_to_referent`: from sending the cue to receiving the first referent of a tick that came after it.
+//!   The daemon steps on a fixed 10 Hz interval, so this is dominated by the wait for the next tick
+//!   (uniform in 0..100 ms); cues are sent at random phases.
+//! - `tick_to_referent`: from the tick's start (the referent's `stamp_ns`, `CLOCK_REALTIME` in the daemon) to
+//!   its receipt here: the recogniser step, the publish and the delivery, i.e. what the daemon adds once it
+//!   is due to answer.
+//!
+//! The referents service has no event service of its own, so the subscriber polls `receive()` between
+//! `yield_now()`s (a busy wait; its resolution is a few microseconds).
+//!
+//! `cargo bench -p orr-benches --bench latency` runs 300 round trips and writes the p50 and p99 of both as
+//! `target/criterion/latency/<name>_<p50|p99>/new/estimates.json` (criterion's shape, ns) for
+//! `benches/check_budget.py`. Under `cargo test --benches` it runs 5 round trips, or prints why it skips.
+//!
+//! The daemon binary: `$ORR_DAEMON_BIN`, else `target/release/orr-daemon`, else `target/debug/orr-daemon`.
+
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant, SystemTime, UNIX_EPOCH};
+
+use iceoryx2::prelude::*;
+use orr_msgs::{
+    CUES_SETTINGS, Cue, INPUT_EVENT_SETTINGS, MODALITY_POINTING, OBJECTS_SETTINGS, Object, ObjectList,
+    REFERENTS_SETTINGS, Referent, STATUS_SETTINGS, Services, Status,
+};
+
+const TIMEOUT: Duration = Duration::from_secs(20);
+
+fn now_ns() -> i64 {
+    SystemTime::now().duration_since(UNIX_EPOCH).map(|d| d.as_nanos() as i64).unwrap_or(0)
+}
+
+/// `target/` from this executable's path (`target/<profile>/deps/latency-<hash>`).
+fn target_dir() -> Option<PathBuf> {
+    let exe = std::env::current_exe().ok()?;
+    Some(exe.parent()?.parent()?.parent()?.to_path_buf())
+}
+
+fn daemon_bin() -> Option<PathBuf> {
+    if let Some(bin) = std::env::var_os("ORR_DAEMON_BIN") {
+        return Some(PathBuf::from(bin));
+    }
+    let target = target_dir()?;
+    ["release", "debug"].iter().map(|p| target.join(p).join("orr-daemon")).find(|b| b.exists())
+}
+
+/// The daemon child; SIGTERMed (then killed) on drop.
+struct Daemon(Child);
+
+impl Drop for Daemon {
+    fn drop(&mut self) {
+        if let Ok(pid) = i32::try_from(self.0.id()) {
+            // SIGTERM through kill(1): the daemon cleans up its iceoryx2 resources on it.
+            let _ = Command::new("kill").args(["-TERM", &pid.to_string()]).status();
+        }
+        let deadline = Instant::now() + TIMEOUT;
+        while Instant::now() < deadline {
+            if let Ok(Some(_)) = self.0.try_wait() {
+                return;
+            }
+            std::thread::sleep(Duration::from_millis(20));
+        }
+        let _ = self.0.kill();
+        let _ = self.0.wait();
+    }
+}
+
+/// A tiny xorshift for the send phases (no dependency, reproducible).
+struct Phase(u64);
+
+impl Phase {
+    fn next_ms(&mut self, max_ms: u64) -> u64 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        self.0 % max_ms
+    }
+}
+
+fn percentile(sorted: &[f64], p: f64) -> f64 {
+    let i = ((sorted.len() as f64 - 1.0) * p).round() as usize;
+    sorted[i.min(sorted.len() - 1)]
+}
+
+fn write_estimate(target: &Path, name: &str, ns: f64) -> std::io::Result<()> {
+    let dir = target.join("criterion").join("latency").join(name).join("new");
+    std::fs::create_dir_all(&dir)?;
+    let json = format!(
+        "{{\"median\":{{\"confidence_interval\":{{\"confidence_level\":0.95,\"lower_bound\":{ns},\"upper_bound\":{ns}}},\
+         \"point_estimate\":{ns},\"standard_error\":0.0}}}}\n"
+    );
+    std::fs::write(dir.join("estimates.json"), json)
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let bench_mode = std::env::args().any(|a| a == "--bench");
+    // `cargo bench -- <filter>`: run only when the filter matches.
+    let filter = std::env::args().skip(1).find(|a| !a.starts_with('-'));
+    if filter.as_deref().is_some_and(|f| !"latency/cue_to_referent latency/tick_to_referent".contains(f)) {
+        return Ok(());
+    }
+    let Some(bin) = daemon_bin() else {
+        println!("latency: skipped: no orr-daemon binary (build it with `cargo build --release -p orr-daemon`)");
+        return Ok(());
+    };
+    let rounds = if bench_mode { 300 } else { 5 };
+
+    set_log_level_from_env_or(LogLevel::Error);
+    let prefix = format!("orr-bench-latency-{}", std::process::id());
+    let log_path = std::env::temp_dir().join(format!("{prefix}.log"));
+    let log = std::fs::File::create(&log_path)?;
+    let child = Command::new(&bin)
+        .args(["run", "--service-prefix", &prefix])
+        .env("RUST_LOG", "warn")
+        .stdout(Stdio::null())
+        .stderr(log)
+        .spawn()?;
+    let _daemon = Daemon(child);
+
+    let services = Services::new(&prefix)?;
+    let node = NodeBuilder::new().create::<ipc::Service>()?;
+    let cues_name = ServiceName::new(services.cues())?;
+    let objects_name = ServiceName::new(services.objects())?;
+    let cues = CUES_SETTINGS.apply(node.service_builder(&cues_name).publish_subscribe::<Cue>()).open_or_create()?;
+    let cues_event = INPUT_EVENT_SETTINGS.apply(node.service_builder(&cues_name).event()).open_or_create()?;
+    let objects = OBJECTS_SETTINGS
+        .apply(node.service_builder(&objects_name).publish_subscribe::<ObjectList>())
+        .open_or_create()?;
+    let objects_event = INPUT_EVENT_SETTINGS.apply(node.service_builder(&objects_name).event()).open_or_create()?;
+    let referents = REFERENTS_SETTINGS
+        .apply(node.service_builder(&ServiceName::new(services.referents())?).publish_subscribe::<Referent>())
+        .open_or_create()?;
+    let status = STATUS_SETTINGS
+        .apply(node.service_builder(&ServiceName::new(services.status())?).publish_subscribe::<Status>())
+        .open_or_create()?;
+    let cue_pub = cues.publisher_builder().create()?;
+    let cue_notifier = cues_event.notifier_builder().create()?;
+    let object_pub = objects.publisher_builder().create()?;
+    let object_notifier = objects_event.notifier_builder().create()?;
+    let referent_sub = referents.subscriber_builder().create()?;
+    let status_sub = status.subscriber_builder().create()?;
+
+    // Ready once the daemon publishes its status.
+    let deadline = Instant::now() + TIMEOUT;
+    'ready: loop {
+        if let Ok(Some(_)) = status_sub.receive() {
+            break 'ready;
+        }
+        if Instant::now() > deadline {
+            let text = std::fs::read_to_string(&log_path).unwrap_or_default();
+            return Err(format!("the daemon published no status within {TIMEOUT:?}; its log:\n{text}").into());
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+
+    let list = ObjectList::from_objects(
+        now_ns(),
+        &[Object::new(1, 0.5, 0.5, 0.04), Object::new(2, 1.0, 0.5, 0.04), Object::new(3, 1.5, 0.5, 0.04)],
+    )?;
+    object_pub.send_copy(list)?;
+    object_notifier.notify()?;
+
+    let mut phase = Phase(0x9e37_79b9_7f4a_7c15);
+    let (mut cue_to_ref, mut tick_to_ref) = (Vec::with_capacity(rounds), Vec::with_capacity(rounds));
+    // Two warm-up round trips (the person's field is created on the first cue).
+    for round in 0..rounds + 2 {
+        std::thread::sleep(Duration::from_millis(phase.next_ms(100)));
+        while let Ok(Some(_)) = referent_sub.receive() {}
+        let sent_ns = now_ns();
+        let sent = Instant::now();
+        cue_pub.send_copy(Cue::point(sent_ns, 0, MODALITY_POINTING, 1.5, 0.5))?;
+        cue_notifier.notify()?;
+        let deadline = sent + TIMEOUT;
+        let (recv, recv_ns, tick_ns) = loop {
+            if let Ok(Some(r)) = referent_sub.receive()
+                && r.stamp_ns > sent_ns
+            {
+                break (Instant::now(), now_ns(), r.stamp_ns);
+            }
+            if Instant::now() > deadline {
+                return Err("no referent within 20 s of a cue".into());
+            }
+            std::thread::yield_now();
+        };
+        if round >= 2 {
+            cue_to_ref.push(recv.duration_since(sent).as_nanos() as f64);
+            tick_to_ref.push((recv_ns - tick_ns) as f64);
+        }
+    }
+
+    let target = target_dir();
+    for (name, values) in [("cue_to_referent", &mut cue_to_ref), ("tick_to_referent", &mut tick_to_ref)] {
+        values.sort_by(f64::total_cmp);
+        let (p50, p90, p99) = (percentile(values, 0.5), percentile(values, 0.9), percentile(values, 0.99));
+        let (min, max) = (values[0], values[values.len() - 1]);
+        println!(
+            "latency/{name}: n {} min {:.3} ms p50 {:.3} ms p90 {:.3} ms p99 {:.3} ms max {:.3} ms",
+            values.len(),
+            min / 1e6,
+            p50 / 1e6,
+            p90 / 1e6,
+            p99 / 1e6,
+            max / 1e6
+        );
+        if bench_mode && let Some(target) = &target {
+            write_estimate(target, &format!("{name}_p50"), p50)?;
+            write_estimate(target, &format!("{name}_p99"), p99)?;
+        }
+    }
+    Ok(())
+}
