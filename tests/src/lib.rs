@@ -8,6 +8,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Child, Command, ExitStatus, Output, Stdio};
 use std::time::{Duration, Instant, SystemTime, UNIX_EPOCH};
 
+use iceoryx2::node::NodeView as _;
 use iceoryx2::port::notifier::Notifier;
 use iceoryx2::port::publisher::Publisher;
 use iceoryx2::port::subscriber::Subscriber;
@@ -89,6 +90,21 @@ impl Daemon {
         std::fs::read_to_string(&self.log).unwrap_or_default()
     }
 
+    /// Its process id.
+    pub fn pid(&self) -> u32 {
+        self.child.as_ref().expect("a running daemon").id()
+    }
+
+    /// Whether it is still running.
+    pub fn is_running(&mut self) -> bool {
+        self.child.as_mut().is_some_and(|c| c.try_wait().ok().flatten().is_none())
+    }
+
+    /// Its resident memory, KiB.
+    pub fn rss_kib(&self) -> Option<u64> {
+        rss_kib(self.pid())
+    }
+
     /// Sends SIGTERM and waits for the exit (SIGKILL after [`TIMEOUT`]).
     pub fn terminate(&mut self) -> ExitStatus {
         let mut child = self.child.take().expect("a running daemon");
@@ -154,9 +170,18 @@ impl std::fmt::Debug for Peer {
 impl Peer {
     /// Opens (or creates) every service under `prefix` with the contract's settings.
     pub fn new(prefix: &str) -> Self {
+        Self::with_node(prefix, NodeBuilder::new())
+    }
+
+    /// As [`Peer::new`], with a named node (to find it in iceoryx2's node list).
+    pub fn named(prefix: &str, node_name: &str) -> Self {
+        Self::with_node(prefix, NodeBuilder::new().name(&NodeName::new(node_name).expect("node name")))
+    }
+
+    fn with_node(prefix: &str, builder: NodeBuilder) -> Self {
         iceoryx2::prelude::set_log_level_from_env_or(iceoryx2::prelude::LogLevel::Error);
         let services = Services::new(prefix).expect("prefix");
-        let node = NodeBuilder::new().create::<ipc::Service>().expect("node");
+        let node = builder.create::<ipc::Service>().expect("node");
         let name = |s: &str| ServiceName::new(s).expect("service name");
         let cues_name = name(services.cues());
         let objects_name = name(services.objects());
@@ -202,6 +227,11 @@ impl Peer {
     /// Sends a cue and notifies.
     pub fn send_cue(&self, cue: Cue) {
         self.cues.send_copy(cue).expect("send cue");
+        self.cues_notifier.notify().expect("notify cues");
+    }
+
+    /// Notifies the daemon of cues sent with `cues.send_copy` directly (one notification for a batch).
+    pub fn send_cue_notification(&self) {
         self.cues_notifier.notify().expect("notify cues");
     }
 
@@ -293,4 +323,131 @@ pub fn python_with_iceoryx2() -> Result<PathBuf, String> {
         }
         Err(e) => Err(format!("cannot run {}: {e}", python.display())),
     }
+}
+
+/// Resident memory of a process, KiB (`VmRSS` in `/proc/<pid>/status`).
+pub fn rss_kib(pid: u32) -> Option<u64> {
+    let status = std::fs::read_to_string(format!("/proc/{pid}/status")).ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmRSS:"))?;
+    line.split_whitespace().nth(1)?.parse().ok()
+}
+
+/// The `p`-th percentile (0..=100) of `values`, by the nearest rank; 0 for none.
+pub fn percentile(values: &[f64], p: f64) -> f64 {
+    let mut v: Vec<f64> = values.iter().copied().filter(|x| !x.is_nan()).collect();
+    if v.is_empty() {
+        return 0.0;
+    }
+    v.sort_by(f64::total_cmp);
+    let rank = ((p / 100.0) * v.len() as f64).ceil() as usize;
+    v[rank.clamp(1, v.len()) - 1]
+}
+
+/// The iceoryx2 nodes in this machine's node list: `(alive, dead)` counts of those that satisfy `which` (given
+/// the node's name, if readable, and its process id).
+pub fn count_nodes(mut which: impl FnMut(Option<&str>, Option<u32>) -> bool) -> (usize, usize) {
+    let (mut alive, mut dead) = (0, 0);
+    let _ = Node::<ipc::Service>::list(iceoryx2::config::Config::global_config(), |state| {
+        let (id, details, is_dead) = match &state {
+            NodeState::Alive(v) => (*v.id(), v.details().clone(), false),
+            NodeState::Dead(v) => (*v.id(), v.details().clone(), true),
+            _ => return CallbackProgression::Continue,
+        };
+        let name = details.as_ref().map(|d| d.name().as_str().to_owned());
+        let pid = id.pid::<ipc::Service>().ok().and_then(|p| u32::try_from(p.value()).ok());
+        if which(name.as_deref(), pid) {
+            if is_dead {
+                dead += 1;
+            } else {
+                alive += 1;
+            }
+        }
+        CallbackProgression::Continue
+    });
+    (alive, dead)
+}
+
+/// A helper process (`orr-test-peer`, see its doc): started, waited for until it prints `ready`, and SIGKILLed and
+/// waited for on drop.
+#[derive(Debug)]
+pub struct PeerProcess {
+    child: Option<Child>,
+    /// Its iceoryx2 node name.
+    pub node_name: String,
+}
+
+impl PeerProcess {
+    /// Starts `BIN PREFIX NODE_NAME ARGS...` and waits for its `ready` line.
+    ///
+    /// # Panics
+    /// When it cannot be started or does not get ready within [`TIMEOUT`].
+    pub fn start(bin: &Path, prefix: &str, node_name: &str, args: &[&str]) -> Self {
+        use std::io::BufRead as _;
+        let mut child = Command::new(bin)
+            .args([prefix, node_name])
+            .args(args)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::inherit())
+            .spawn()
+            .expect("starting orr-test-peer");
+        let stdout = child.stdout.take().expect("stdout");
+        let (tx, rx) = std::sync::mpsc::channel();
+        std::thread::spawn(move || {
+            let mut line = String::new();
+            let _ = std::io::BufReader::new(stdout).read_line(&mut line);
+            let _ = tx.send(line);
+        });
+        let mut peer = Self { child: Some(child), node_name: node_name.to_owned() };
+        match rx.recv_timeout(TIMEOUT) {
+            Ok(line) if line.trim() == "ready" => peer,
+            other => {
+                peer.kill();
+                panic!("orr-test-peer did not get ready: {other:?}");
+            }
+        }
+    }
+
+    /// Its process id.
+    pub fn pid(&self) -> u32 {
+        self.child.as_ref().expect("running").id()
+    }
+
+    /// SIGKILL (no chance to clean up) and wait.
+    pub fn kill(&mut self) {
+        if let Some(mut child) = self.child.take() {
+            let _ = child.kill();
+            let _ = child.wait();
+        }
+    }
+}
+
+impl Drop for PeerProcess {
+    fn drop(&mut self) {
+        self.kill();
+    }
+}
+
+/// Polls `done` every 20 ms until it is true or `timeout` has passed; returns whether it became true.
+pub fn wait_until(timeout: Duration, mut done: impl FnMut() -> bool) -> bool {
+    let deadline = Instant::now() + timeout;
+    loop {
+        if done() {
+            return true;
+        }
+        if Instant::now() > deadline {
+            return false;
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+}
+
+/// Whether the machine is busier than it has cores (the 1-minute load average of `/proc/loadavg` above the
+/// number of CPUs): timing bounds that hold on a quiet machine (tick jitter, overruns) are then only reported.
+pub fn machine_busy() -> bool {
+    let load: f64 = std::fs::read_to_string("/proc/loadavg")
+        .ok()
+        .and_then(|s| s.split_whitespace().next().and_then(|v| v.parse().ok()))
+        .unwrap_or(0.0);
+    let cpus = std::thread::available_parallelism().map_or(1, std::num::NonZero::get);
+    load > cpus as f64
 }

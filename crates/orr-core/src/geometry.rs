@@ -65,7 +65,15 @@ impl Ray {
     /// [`CueError::RayParallel`] when the ray runs (nearly) parallel to the table, [`CueError::RayAway`] when it
     /// points away from it (the plane lies behind the origin, e.g. a head looking up).
     pub fn hit_table(&self) -> Result<Hit, CueError> {
-        let d = self.direction.normalize();
+        let norm = self.direction.norm();
+        let d = if norm.is_finite() {
+            self.direction / norm
+        } else {
+            // The norm of a huge direction (any component beyond ~1e154) overflows: scale it down first, so that
+            // only its direction counts (dividing by the norm above is what `normalize` does, bit for bit).
+            let scaled = self.direction / self.direction.amax();
+            scaled / scaled.norm()
+        };
         let incidence_rad = d.z.abs().asin();
         if incidence_rad < MIN_INCIDENCE_RAD {
             return Err(CueError::RayParallel { direction_z: self.direction.z });

@@ -4,6 +4,9 @@ use dnf_core::Grid;
 
 use crate::{Object, ObjectMapConfig};
 
+/// The smallest variance a gesture map's Gaussian is computed with, m^2 (far below any real one).
+pub(crate) const MIN_VARIANCE_M2: f64 = 1e-300;
+
 /// Adds `weight * exp(-d^2 / (2 variance))` around `(x_m, y_m)` to `into`, as the outer product of a row and a
 /// column factor (rows + cols exponentials instead of rows x cols).
 pub(crate) fn add_gaussian(
@@ -14,7 +17,8 @@ pub(crate) fn add_gaussian(
     (gx, gy): (&mut [f32], &mut [f32]),
     into: &mut [f32],
 ) {
-    let inv = -1.0 / (2.0 * variance_m2);
+    // Floored so that a subnormal variance makes a spike, not `0 * -inf = NaN` at a cell centre.
+    let inv = -1.0 / (2.0 * variance_m2.max(MIN_VARIANCE_M2));
     for (c, g) in gx.iter_mut().enumerate() {
         let dx = grid.cell_centre_m(0, c).0 - x_m;
         *g = (dx * dx * inv).exp() as f32;
@@ -44,7 +48,7 @@ pub(crate) fn object_map<'a>(
     into.fill(0.0);
     let blur = config.blur_cells * grid.cell_size_m;
     for o in objects {
-        let inv = -1.0 / (2.0 * (o.radius_m * o.radius_m + blur * blur));
+        let inv = -1.0 / (2.0 * (o.radius_m * o.radius_m + blur * blur).max(MIN_VARIANCE_M2));
         let bump = |r: usize, c: usize| {
             let (x, y) = grid.cell_centre_m(r, c);
             ((x - o.x_m).powi(2) + (y - o.y_m).powi(2)) * inv

@@ -415,7 +415,8 @@ impl Recognizer {
         };
         let margin = self.config.off_table_margin_m;
         let (w, d) = (self.grid.width_m(), self.grid.depth_m());
-        if x_m < -margin || y_m < -margin || x_m > w + margin || y_m > d + margin {
+        // Written so that a NaN hit point (a ray whose hit overflowed) is off the table too.
+        if !(x_m >= -margin && y_m >= -margin && x_m <= w + margin && y_m <= d + margin) {
             return Err(CueError::OffTable { x_m, y_m, margin_m: margin, width_m: w, depth_m: d });
         }
         let variance_m2 = cue.variance_m2.or(derived).unwrap_or(modality.variance_m2);
@@ -452,7 +453,7 @@ impl Recognizer {
     /// Advances one tick of `dt_secs` and returns one referent per tracked person, by person id.
     pub fn step(&mut self) -> &[Referent] {
         let next = self.now_ns.saturating_add((self.config.dt_secs * 1e9).round() as i64);
-        self.advance(next);
+        self.advance(next, self.config.dt_secs);
         &self.referents
     }
 
@@ -464,7 +465,22 @@ impl Recognizer {
         if now_ns < self.now_ns {
             return Err(TimeError { requested_ns: now_ns, now_ns: self.now_ns });
         }
-        self.advance(now_ns);
+        self.advance(now_ns, self.config.dt_secs);
+        Ok(&self.referents)
+    }
+
+    /// Runs one tick at time `now_ns` in which the fields advance by `dt_secs` instead of the configured tick: for
+    /// callers that tick on events rather than at a fixed rate (the daemon's event mode). The n-consecutive rule
+    /// still counts ticks.
+    ///
+    /// # Errors
+    /// [`TimeError`] if `now_ns` is before the current time; [`TimeError`] too (with `requested_ns` = `now_ns`) if
+    /// `dt_secs` is not finite and > 0. Nothing changes then.
+    pub fn step_for(&mut self, now_ns: i64, dt_secs: f64) -> Result<&[Referent], TimeError> {
+        if now_ns < self.now_ns || !(dt_secs.is_finite() && dt_secs > 0.0) {
+            return Err(TimeError { requested_ns: now_ns, now_ns: self.now_ns });
+        }
+        self.advance(now_ns, dt_secs);
         Ok(&self.referents)
     }
 
@@ -496,7 +512,7 @@ impl Recognizer {
         self.tick = 0;
     }
 
-    fn advance(&mut self, now_ns: i64) {
+    fn advance(&mut self, now_ns: i64, dt_secs: f64) {
         self.now_ns = now_ns;
         self.tick += 1;
         self.referents.clear();
@@ -539,7 +555,7 @@ impl Recognizer {
                 p.stimulus.iter_mut().for_each(|s| *s *= scale);
             }
             // A stimulus of the field's own size built from finite numbers cannot be refused.
-            let _ = p.field.step(&p.stimulus, self.config.dt_secs);
+            let _ = p.field.step(&p.stimulus, dt_secs);
             let peak = p.field.peak();
             if active {
                 p.last_active_ns = now_ns;

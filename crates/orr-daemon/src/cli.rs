@@ -25,6 +25,10 @@ pub enum Command {
     Demo(DemoArgs),
     /// Replay a recording through a fresh recogniser and compare every referent (exit 0 when all match).
     Replay(ReplayArgs),
+    /// Recover a recording cut short by a crash or SIGKILL into a new, finished file (with summary and indexes).
+    ///
+    /// Copies every message up to the input's last whole chunk and prints how many were saved; exit 0.
+    Recover(RecoverArgs),
     /// Show or check the configuration.
     #[command(subcommand)]
     Config(ConfigCommand),
@@ -71,6 +75,17 @@ pub struct ReplayArgs {
     /// The recording; for a rotated recording all its files in order, starting with the first.
     #[arg(required = true, value_name = "FILE.mcap")]
     pub files: Vec<PathBuf>,
+}
+
+/// `recover`.
+#[derive(Debug, clap::Args)]
+pub struct RecoverArgs {
+    /// The recording that has no summary (or any MCAP file).
+    #[arg(value_name = "IN.mcap")]
+    pub input: PathBuf,
+    /// The recovered file to write (must not be IN).
+    #[arg(value_name = "OUT.mcap")]
+    pub output: PathBuf,
 }
 
 /// `config ...`.

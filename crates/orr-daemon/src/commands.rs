@@ -2,7 +2,7 @@
 
 use std::process::ExitCode;
 
-use crate::cli::{Command, ConfigCommand, DemoArgs, MsgsCommand, RunArgs};
+use crate::cli::{Command, ConfigCommand, DemoArgs, MsgsCommand, RecoverArgs, RunArgs};
 use crate::config::{Config, ConfigError};
 
 /// How a subcommand failed.
@@ -46,6 +46,7 @@ pub fn dispatch(command: Command) -> Result<(), Failure> {
                 Err(Failure::Negative)
             }
         }
+        Command::Recover(args) => recover(&args),
         Command::Config(ConfigCommand::Show { config }) => {
             let config = match config {
                 Some(path) => Config::from_file(&path)?,
@@ -80,4 +81,24 @@ fn run(args: &RunArgs) -> Result<(), Failure> {
     }
     config.validate()?;
     Ok(crate::service::run(&config)?)
+}
+
+/// The `recover` subcommand: prints what was saved.
+fn recover(args: &RecoverArgs) -> Result<(), Failure> {
+    let report = crate::record::recover(&args.input, &args.output)?;
+    let topics: Vec<String> = report.by_topic.iter().map(|(t, n)| format!("{t} {n}")).collect();
+    println!(
+        "recovered {} messages and {} metadata records from {} into {} ({})",
+        report.messages,
+        report.metadata,
+        args.input.display(),
+        args.output.display(),
+        if topics.is_empty() { "no messages".to_owned() } else { topics.join(", ") }
+    );
+    match (&report.cut_short, report.input_complete) {
+        (Some(e), _) => println!("the input was cut short ({e}); everything before its last whole chunk was saved"),
+        (None, false) => println!("the input had no summary; every message was saved"),
+        (None, true) => println!("the input was complete; every message was saved"),
+    }
+    Ok(())
 }

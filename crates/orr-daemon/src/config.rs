@@ -45,6 +45,14 @@ impl From<orr_core::ConfigError> for ConfigError {
     }
 }
 
+/// The most field cells the daemon accepts (`recognizer.table`): 262144, e.g. 5.12 m x 5.12 m at 1 cm. A
+/// larger grid would pass orr-core's rules but make every tick slow and the fields' memory large.
+pub const MAX_FIELD_CELLS: usize = 1 << 18;
+
+/// The most field cells over all persons (`recognizer.max_persons` x cells of the grid): 2097152, about 8 MiB
+/// per activation array, so that the fields of all persons fit in a bounded amount of memory.
+pub const MAX_TOTAL_CELLS: usize = 1 << 21;
+
 /// The `[daemon]` table. `Default` is the shipped preset.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -155,6 +163,28 @@ impl DaemonConfig {
                     recognizer.max_persons, self.field_person_id
                 ),
             );
+        }
+        if let Ok(grid) = recognizer.grid() {
+            let cells = grid.cells();
+            if cells > MAX_FIELD_CELLS {
+                return Err(ConfigError::Invalid {
+                    key: "recognizer.table".into(),
+                    reason: format!(
+                        "the field would have {} x {} = {cells} cells, at most {MAX_FIELD_CELLS} are allowed",
+                        grid.rows, grid.cols
+                    ),
+                });
+            }
+            let total = cells.saturating_mul(recognizer.max_persons);
+            if total > MAX_TOTAL_CELLS {
+                return Err(ConfigError::Invalid {
+                    key: "recognizer.max_persons".into(),
+                    reason: format!(
+                        "{} persons x {cells} cells = {total} field cells, at most {MAX_TOTAL_CELLS} are allowed",
+                        recognizer.max_persons
+                    ),
+                });
+            }
         }
         Ok(())
     }

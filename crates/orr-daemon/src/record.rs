@@ -288,3 +288,75 @@ impl Recorder {
         self.finish_segment()
     }
 }
+
+/// What [`recover`] saved.
+#[derive(Debug, Default, Clone, PartialEq)]
+pub struct RecoverReport {
+    /// Messages copied into the new file.
+    pub messages: u64,
+    /// Messages copied, by topic.
+    pub by_topic: BTreeMap<String, u64>,
+    /// Metadata records (the recorded config) copied.
+    pub metadata: u64,
+    /// Whether the input had its summary (it was finished; recovering it only rewrites it).
+    pub input_complete: bool,
+    /// Why reading stopped before the end of the input, if it did (a chunk cut short by the crash).
+    pub cut_short: Option<String>,
+}
+
+/// Recovers a recording that was cut short (SIGKILL, power loss): copies every metadata record and every
+/// message that can be read from `input`, up to its last whole chunk, into a new file at `output` that is
+/// finished with a summary and indexes (zstd chunks, like the daemon's own files). The result opens in any MCAP
+/// reader and replays with `orr-daemon replay`.
+///
+/// # Errors
+/// When `input` cannot be read or is not MCAP at all, when `output` is `input`, or when `output` cannot be
+/// written.
+pub fn recover(input: &Path, output: &Path) -> anyhow::Result<RecoverReport> {
+    use anyhow::Context as _;
+    use mcap::read::Options;
+    if std::fs::canonicalize(input).ok().is_some_and(|i| std::fs::canonicalize(output).ok() == Some(i)) {
+        anyhow::bail!("the output {} must not be the input", output.display());
+    }
+    let buf = std::fs::read(input).with_context(|| format!("reading {}", input.display()))?;
+    let mut report = RecoverReport {
+        input_complete: mcap::Summary::read(&buf).ok().flatten().is_some(),
+        ..RecoverReport::default()
+    };
+    let stream = mcap::MessageStream::new_with_options(&buf, Options::IgnoreEndMagic.into())
+        .with_context(|| format!("{} is not an MCAP file", input.display()))?;
+    if let Some(dir) = output.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    }
+    let file = File::create(output).with_context(|| format!("creating {}", output.display()))?;
+    let mut writer = mcap::WriteOptions::new()
+        .compression(Some(mcap::Compression::Zstd))
+        .profile("")
+        .library(concat!("orr-daemon ", env!("CARGO_PKG_VERSION"), " (recover)"))
+        .create(BufWriter::new(file))?;
+    for record in mcap::read::LinearReader::new_with_options(&buf, Options::IgnoreEndMagic.into())? {
+        match record {
+            Ok(mcap::records::Record::Metadata(m)) => {
+                writer.write_metadata(&m)?;
+                report.metadata += 1;
+            }
+            Ok(_) => {}
+            Err(_) => break,
+        }
+    }
+    for message in stream {
+        match message {
+            Ok(message) => {
+                writer.write(&message).with_context(|| format!("writing {}", output.display()))?;
+                report.messages += 1;
+                *report.by_topic.entry(message.channel.topic.clone()).or_default() += 1;
+            }
+            Err(e) => {
+                report.cut_short = Some(e.to_string());
+                break;
+            }
+        }
+    }
+    writer.finish().with_context(|| format!("finishing {}", output.display()))?;
+    Ok(report)
+}

@@ -21,13 +21,19 @@ use crate::record::Recorder;
 /// How often one reason may be logged.
 const REJECT_LOG_PERIOD: Duration = Duration::from_secs(5);
 
-/// Removes the resources that dead iceoryx2 nodes (crashed earlier runs, killed peers) left behind.
-pub fn cleanup_dead_nodes() {
+/// How often the running daemon removes the resources of peers that died (a killed perception process leaves
+/// its publisher port, its node and its segments behind; until they are removed the port counts against the
+/// service's `max_publishers`).
+pub const DEAD_NODE_CLEANUP_PERIOD: Duration = Duration::from_secs(2);
+
+/// Removes the resources that dead iceoryx2 nodes (crashed earlier runs, killed peers) left behind; returns how
+/// many dead nodes were cleaned up.
+pub fn cleanup_dead_nodes() -> u32 {
     let (mut cleaned, mut failed, mut other) = (0u32, 0u32, 0u32);
     let listed = Node::<ipc::Service>::list(iceoryx2::config::Config::global_config(), |state| {
         match state {
             NodeState::Dead(view) => match view.try_remove_stale_resources() {
-                Ok(()) => cleaned += 1,
+                Ok(_) => cleaned += 1,
                 Err(e) => {
                     failed += 1;
                     tracing::debug!("could not clean up a dead node: {e:?}");
@@ -48,6 +54,7 @@ pub fn cleanup_dead_nodes() {
     if cleaned > 0 || failed > 0 {
         tracing::info!(cleaned, failed, "removed stale iceoryx2 resources of dead nodes");
     }
+    cleaned
 }
 
 /// Runs the service until SIGTERM or SIGINT, recording to the config's `record` path if it has one.
@@ -84,6 +91,7 @@ pub fn run(config: &Config) -> anyhow::Result<()> {
         .with_context(|| open("the objects event service"))?;
     let referents = REFERENTS_SETTINGS
         .apply(node.service_builder(&service_name(services.referents())?).publish_subscribe::<Referent>())
+        .enable_safe_overflow(true)
         .open_or_create()
         .with_context(|| open(services.referents()))?;
     let field = FIELD_SETTINGS
@@ -92,10 +100,12 @@ pub fn run(config: &Config) -> anyhow::Result<()> {
                 .publish_subscribe::<[f32]>()
                 .user_header::<FieldInfo>(),
         )
+        .enable_safe_overflow(true)
         .open_or_create()
         .with_context(|| open(services.field()))?;
     let status = STATUS_SETTINGS
         .apply(node.service_builder(&service_name(services.status())?).publish_subscribe::<Status>())
+        .enable_safe_overflow(true)
         .open_or_create()
         .with_context(|| open(services.status()))?;
 
@@ -103,13 +113,28 @@ pub fn run(config: &Config) -> anyhow::Result<()> {
     let cue_listener = cues_event.listener_builder().create().context("cue listener")?;
     let object_sub = objects.subscriber_builder().create().context("object subscriber")?;
     let object_listener = objects_event.listener_builder().create().context("object listener")?;
-    let referent_pub = referents.publisher_builder().create().context("referent publisher")?;
+    // A stalled or crashed subscriber must never block the daemon: the output services are opened with safe
+    // overflow (the subscriber's oldest sample is replaced), and should a peer have created one without it,
+    // the open above fails instead; the publishers discard rather than retry on a full buffer besides.
+    let referent_pub = referents
+        .publisher_builder()
+        .backpressure_strategy(BackpressureStrategy::DiscardData)
+        .create()
+        .context("referent publisher")?;
     let mut pipeline = Pipeline::new(config).context("building the recogniser")?;
     let grid = *pipeline.recognizer().grid();
     let geometry = GridGeometry { rows: grid.rows, cols: grid.cols, cell_size_m: grid.cell_size_m };
-    let field_pub =
-        field.publisher_builder().initial_max_slice_len(grid.cells()).create().context("field publisher")?;
-    let status_pub = status.publisher_builder().create().context("status publisher")?;
+    let field_pub = field
+        .publisher_builder()
+        .initial_max_slice_len(grid.cells())
+        .backpressure_strategy(BackpressureStrategy::DiscardData)
+        .create()
+        .context("field publisher")?;
+    let status_pub = status
+        .publisher_builder()
+        .backpressure_strategy(BackpressureStrategy::DiscardData)
+        .create()
+        .context("status publisher")?;
 
     let mut recorder = match &config.daemon.record {
         Some(path) => Some(Recorder::create(path, config)?),
@@ -133,6 +158,7 @@ pub fn run(config: &Config) -> anyhow::Result<()> {
     let flush_period = Duration::from_secs_f64(config.daemon.record_flush_secs);
     let (mut next_status, mut next_summary, mut next_flush) =
         (started, started + summary_period, started + flush_period);
+    let mut next_cleanup = started + DEAD_NODE_CLEANUP_PERIOD;
     let mut last_tick: Option<Instant> = None;
     let mut reject_log = RejectLog::new(REJECT_LOG_PERIOD);
     let rest_u = config.recognizer.field.h as f32;
@@ -275,6 +301,10 @@ pub fn run(config: &Config) -> anyhow::Result<()> {
         if mono >= next_flush {
             next_flush = mono + flush_period;
             record(&mut recorder, |rec| rec.flush_and_rotate());
+        }
+        if mono >= next_cleanup {
+            next_cleanup = mono + DEAD_NODE_CLEANUP_PERIOD;
+            cleanup_dead_nodes();
         }
         if mono >= next_summary {
             next_summary = mono + summary_period;

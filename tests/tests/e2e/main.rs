@@ -1,7 +1,11 @@
 //! End-to-end tests of `orr-daemon`: the real binary, real iceoryx2 publishers (Rust and Python), real
 //! recordings. Each test uses its own service prefix. Build the binary first: `cargo build --bins`.
 
+mod bad_input;
 mod cli;
+mod faults;
+mod fuzz_regressions;
+mod load;
 mod python;
 mod recognition;
 mod recording;
@@ -24,4 +28,9 @@ pub fn three_objects(stamp_ns: i64) -> ObjectList {
 /// Where the temp files of the tests go.
 pub fn tmp_dir() -> std::path::PathBuf {
     std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("orr-e2e")
+}
+
+/// The helper process of the fault tests (`tests/src/bin/orr-test-peer.rs`), built by cargo with the tests.
+pub fn peer_bin() -> std::path::PathBuf {
+    std::path::PathBuf::from(env!("CARGO_BIN_EXE_orr-test-peer"))
 }

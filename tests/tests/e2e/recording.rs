@@ -5,7 +5,7 @@ use std::path::Path;
 
 use base64::Engine as _;
 use orr_msgs::{Cue, MODALITY_POINTING, STATE_RECOGNIZED};
-use orr_tests::{Daemon, Peer, TIMEOUT, now_ns, run_cli, unique_prefix};
+use orr_tests::{Daemon, Peer, TIMEOUT, count_nodes, now_ns, run_cli, unique_prefix};
 use serde_json::Value;
 
 use crate::{three_objects, tmp_dir};
@@ -226,15 +226,20 @@ fn a_sigkilled_daemon_loses_at_most_the_last_chunk_and_restarts_cleanly() {
     let mut daemon = Daemon::start(&prefix, &["--record", path.to_str().expect("utf-8")], &tmp_dir());
     peer.wait_ready(&daemon);
     peer.send_objects(three_objects(now_ns()));
+    let mut cues_until_recognised = 0u64;
     let (ok, _) = peer.drive_until(
         TIMEOUT,
-        |t| Some(Cue::point(t, 0, MODALITY_POINTING, 1.5, 0.5)),
+        |t| {
+            cues_until_recognised += 1;
+            Some(Cue::point(t, 0, MODALITY_POINTING, 1.5, 0.5))
+        },
         |r| r.state == STATE_RECOGNIZED && r.object() == Some(3),
     );
     assert!(ok, "{}", daemon.log_text());
     // Past at least one flush (1 s) after recognition.
     let ticks = peer.wait_status(TIMEOUT, |_| true).expect("status").ticks;
     peer.wait_status(TIMEOUT, |s| s.ticks >= ticks + 15).expect("status 1.5 s later");
+    let killed_pid = daemon.pid();
     daemon.kill();
     let buf = std::fs::read(&path).expect("the recording exists");
     assert!(mcap::Summary::read(&buf).ok().flatten().is_none(), "a killed writer leaves no summary");
@@ -242,16 +247,68 @@ fn a_sigkilled_daemon_loses_at_most_the_last_chunk_and_restarts_cleanly() {
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert!(out.status.success(), "{stdout}");
     assert!(stdout.contains("cut short"), "{stdout}");
-    let compared: u64 = stdout
+    let compared = referents_compared(&stdout);
+    assert!(compared >= 3, "the chunks before the kill hold the recognition: {stdout}");
+
+    // `orr-daemon recover` saves everything up to the last whole chunk into a finished file.
+    let readable = mcap::MessageStream::new_with_options(&buf, mcap::read::Options::IgnoreEndMagic.into())
+        .expect("messages")
+        .take_while(Result::is_ok)
+        .count() as u64;
+    let recovered = dir.join("recovered.mcap");
+    let out = run_cli(&["recover", path.to_str().expect("utf-8"), recovered.to_str().expect("utf-8")]);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{stdout}{}", String::from_utf8_lossy(&out.stderr));
+    assert!(stdout.contains(&format!("recovered {readable} messages")), "{readable} readable: {stdout}");
+    let rbuf = std::fs::read(&recovered).expect("the recovered file");
+    let summary = mcap::Summary::read(&rbuf).expect("readable").expect("the recovered file has a summary");
+    let stats = summary.stats.as_ref().expect("statistics");
+    assert_eq!(stats.message_count, readable);
+    let count = |topic: &str| {
+        summary
+            .channels
+            .iter()
+            .filter(|(_, c)| c.topic == topic)
+            .map(|(id, _)| stats.channel_message_counts.get(id).copied().unwrap_or(0))
+            .sum::<u64>()
+    };
+    assert!(
+        count("/orr/cues") >= cues_until_recognised,
+        "the cues before the last chunk: {} of {cues_until_recognised}",
+        count("/orr/cues")
+    );
+    assert!(summary.metadata_indexes.iter().any(|m| m.name == "orr-daemon"), "the config is kept");
+    let out = run_cli(&["replay", recovered.to_str().expect("utf-8")]);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success() && !stdout.contains("cut short"), "{stdout}");
+    assert_eq!(referents_compared(&stdout), compared, "{stdout}");
+    assert_eq!(run_cli(&["recover", "/nonexistent.mcap", recovered.to_str().expect("utf-8")]).status.code(), Some(1));
+
+    // The same prefix again, with the peer still connected: the restart removes the dead node's resources and
+    // recognises again within a second of the first cue (counted from when its services are open).
+    let mut again = Daemon::start(&prefix, &[], &tmp_dir());
+    peer.wait_ready(&again);
+    assert_eq!(count_nodes(|_, pid| pid == Some(killed_pid)), (0, 0), "the killed daemon's node is gone");
+    peer.send_objects(three_objects(now_ns()));
+    let first_cue = std::time::Instant::now();
+    let (ok, _) = peer.drive_until(
+        TIMEOUT,
+        |t| Some(Cue::point(t, 0, MODALITY_POINTING, 0.5, 0.5)),
+        |r| r.state == STATE_RECOGNIZED && r.object() == Some(1),
+    );
+    let took = first_cue.elapsed();
+    assert!(ok, "{}", again.log_text());
+    eprintln!("recognised {took:?} after the restarted daemon's first cue");
+    assert!(took < std::time::Duration::from_secs(1), "recognised only {took:?} after the first cue");
+    assert!(again.terminate().success());
+}
+
+/// The `N referents compared` of a replay's output.
+fn referents_compared(stdout: &str) -> u64 {
+    stdout
         .split_whitespace()
         .zip(stdout.split_whitespace().skip(1))
         .find(|(_, w)| *w == "referents")
         .and_then(|(n, _)| n.parse().ok())
-        .expect("a referent count");
-    assert!(compared >= 3, "the chunks before the kill hold the recognition: {stdout}");
-    // The same prefix again: the dead node's resources do not get in the way.
-    let mut again = Daemon::start(&prefix, &[], &tmp_dir());
-    let peer2 = Peer::new(&prefix);
-    peer2.wait_ready(&again);
-    assert!(again.terminate().success());
+        .expect("a referent count")
 }

@@ -266,3 +266,21 @@ fn divisive_normalisation_recovers_an_offset_gaze_but_not_a_gaze_at_nothing() {
     let nothing = run(orr_core::Normalization::Divisive, (1.95, 0.95));
     assert_eq!((nothing.state, nothing.object_id), (State::Tracking, None), "{nothing:?}");
 }
+
+#[test]
+fn step_for_advances_the_field_by_the_given_time() {
+    let mut rec = recognizer(false);
+    let a = centre(&rec, 2);
+    rec.observe(Cue::point(POINTING, a.0, a.1)).unwrap();
+    let grid = *rec.grid();
+    let (r, c) = grid.cell_at(a.0, a.1).unwrap();
+    let h = rec.config().field.h as f32;
+    rec.step_for(25_000_000, 0.025).unwrap();
+    let s = rec.attention(0).unwrap()[r * grid.cols + c];
+    let u = rec.field(0).unwrap().u()[r * grid.cols + c];
+    // One Euler step of dt = 0.025 s from rest: u = h + dt / tau * S (f(h) is ~0, so no interaction yet).
+    assert!((u - (h + 0.025 / 0.2 * s)).abs() < 1e-4, "u = {u}, S = {s}");
+    assert!(rec.step_for(20_000_000, 0.01).is_err(), "time must not go backwards");
+    assert!(rec.step_for(30_000_000, 0.0).is_err() && rec.step_for(30_000_000, f64::NAN).is_err());
+    assert_eq!(rec.tick(), 1, "refused steps change nothing");
+}

@@ -1,0 +1,74 @@
+//! A perception or behaviour process for the fault tests, to be killed with SIGKILL:
+//!
+//! ```text
+//! orr-test-peer PREFIX NODE_NAME cues HZ PERSON MODALITY X Y   # point cues at (X, Y) at HZ until killed
+//! orr-test-peer PREFIX NODE_NAME stall                         # a referent subscriber that never reads
+//! ```
+//!
+//! Prints `ready` on stdout once its ports exist; ends cleanly on SIGTERM or SIGINT.
+
+use std::io::Write as _;
+use std::time::{Duration, Instant};
+
+use iceoryx2::prelude::*;
+use orr_msgs::{CUES_SETTINGS, Cue, INPUT_EVENT_SETTINGS, REFERENTS_SETTINGS, Referent, Services};
+
+fn arg<T: std::str::FromStr>(args: &[String], i: usize, what: &str) -> T {
+    args.get(i).and_then(|s| s.parse().ok()).unwrap_or_else(|| panic!("argument {i} ({what}) missing or invalid"))
+}
+
+fn ready() {
+    println!("ready");
+    std::io::stdout().flush().expect("stdout");
+}
+
+fn main() {
+    iceoryx2::prelude::set_log_level_from_env_or(iceoryx2::prelude::LogLevel::Error);
+    let args: Vec<String> = std::env::args().collect();
+    let prefix: String = arg(&args, 1, "prefix");
+    let node_name: String = arg(&args, 2, "node name");
+    let mode: String = arg(&args, 3, "mode");
+    let services = Services::new(&prefix).expect("prefix");
+    let node =
+        NodeBuilder::new().name(&NodeName::new(&node_name).expect("node name")).create::<ipc::Service>().expect("node");
+    match mode.as_str() {
+        "cues" => {
+            let hz: f64 = arg(&args, 4, "hz");
+            let person: u32 = arg(&args, 5, "person");
+            let modality: u8 = arg(&args, 6, "modality");
+            let (x, y): (f64, f64) = (arg(&args, 7, "x"), arg(&args, 8, "y"));
+            let name = ServiceName::new(services.cues()).expect("name");
+            let cues = CUES_SETTINGS
+                .apply(node.service_builder(&name).publish_subscribe::<Cue>())
+                .open_or_create()
+                .expect("cues");
+            let event =
+                INPUT_EVENT_SETTINGS.apply(node.service_builder(&name).event()).open_or_create().expect("event");
+            let publisher = cues.publisher_builder().create().expect("publisher");
+            let notifier = event.notifier_builder().create().expect("notifier");
+            ready();
+            let period = Duration::from_secs_f64(1.0 / hz);
+            let mut next = Instant::now();
+            while node.wait(Duration::ZERO).is_ok() {
+                publisher.send_copy(Cue::point(orr_tests::now_ns(), person, modality, x, y)).expect("send");
+                notifier.notify().expect("notify");
+                next += period;
+                if let Some(d) = next.checked_duration_since(Instant::now()) {
+                    std::thread::sleep(d);
+                }
+            }
+        }
+        "stall" => {
+            let name = ServiceName::new(services.referents()).expect("name");
+            let referents = REFERENTS_SETTINGS
+                .apply(node.service_builder(&name).publish_subscribe::<Referent>())
+                .open_or_create()
+                .expect("referents");
+            let _subscriber = referents.subscriber_builder().create().expect("subscriber");
+            ready();
+            // Never reads: its buffer fills up and stays full.
+            while node.wait(Duration::from_millis(100)).is_ok() {}
+        }
+        other => panic!("unknown mode {other:?}"),
+    }
+}
