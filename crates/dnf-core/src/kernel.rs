@@ -185,7 +185,7 @@ impl Kernel {
     /// [`DnfError::KernelShape`] for even sizes or a length that is not `rows * cols`;
     /// [`DnfError::NonFinite`] for a NaN or infinite weight.
     pub fn explicit(rows: usize, cols: usize, weights: Vec<f32>) -> Result<Self, DnfError> {
-        if rows.is_multiple_of(2) || cols.is_multiple_of(2) || weights.len() != rows * cols {
+        if rows.is_multiple_of(2) || cols.is_multiple_of(2) || rows.checked_mul(cols) != Some(weights.len()) {
             return Err(DnfError::KernelShape { rows, cols, len: weights.len() });
         }
         if let Some(i) = weights.iter().position(|w| !w.is_finite()) {
