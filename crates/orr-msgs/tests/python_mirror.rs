@@ -8,61 +8,10 @@ use std::process::Command;
 use serde_json::{Value, json};
 
 /// Imports msgs.py by path (no package install, no `__init__`) and prints its description in
-/// the shape of `orr_msgs::layout_json()`.
-const SCRIPT: &str = r#"
-import ctypes, importlib.util, json, sys
-
-spec = importlib.util.spec_from_file_location("orr_msgs_mirror", sys.argv[1])
-m = importlib.util.module_from_spec(spec)
-spec.loader.exec_module(m)
-
-def type_desc(t):
-    if isinstance(t, type) and issubclass(t, ctypes.Array):
-        return "%s[%d]" % (type_desc(t._type_), t._length_)
-    if isinstance(t, type) and issubclass(t, ctypes.Structure):
-        return t.__name__
-    code = t._type_
-    bits = 8 * ctypes.sizeof(t)
-    if code in "bhilq":
-        return "i%d" % bits
-    if code in "BHILQ":
-        return "u%d" % bits
-    if code == "f":
-        return "f32"
-    if code == "d":
-        return "f64"
-    return "unsupported:%s" % t.__name__
-
-def describe(cls):
-    fields = []
-    for name, t in cls._fields_:
-        d = getattr(cls, name)
-        fields.append({"name": name, "type": type_desc(t), "offset": d.offset, "size": d.size})
-    return {"name": cls.__name__, "type_name": cls.type_name(), "size": ctypes.sizeof(cls),
-            "align": ctypes.alignment(cls), "fields": fields}
-
-types = [m.Cue, m.Object, m.ObjectList, m.Referent, m.FieldInfo, m.Status]
-names = m.services("<prefix>")
-def service(name, payload, header, paired, s):
-    d = {"name": name, "payload": payload, "user_header": header, "paired_event": paired}
-    d.update(s._asdict())
-    return d
-services = {
-    "objects": service(names.objects, m.ObjectList.type_name(), "()", True, m.OBJECTS_SETTINGS),
-    "cues": service(names.cues, m.Cue.type_name(), "()", True, m.CUES_SETTINGS),
-    "referents": service(names.referents, m.Referent.type_name(), "()", False, m.REFERENTS_SETTINGS),
-    "field": service(names.field, "f32 (slice)", m.FieldInfo.type_name(), False, m.FIELD_SETTINGS),
-    "status": service(names.status, m.Status.type_name(), "()", False, m.STATUS_SETTINGS),
-    "input_events": m.INPUT_EVENT_SETTINGS._asdict(),
-    "default_prefix": m.DEFAULT_PREFIX,
+/// the shape of `orr_msgs::layout_json()`; the end-to-end tests run the same script against the daemon's CLI.
+fn script() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../tests/python/describe_msgs.py")
 }
-print(json.dumps({
-    "types": [describe(t) for t in types],
-    "constants": {k: v for k, v in vars(m).items() if k.isupper() and type(v) is int},
-    "reject_reasons": [{"value": int(r), "name": r.reason_name} for r in m.RejectReason],
-    "services": services,
-}))
-"#;
 
 fn msgs_py() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../orr-py/python/orr/msgs.py")
@@ -70,7 +19,7 @@ fn msgs_py() -> PathBuf {
 
 /// Runs the script, or `None` if there is no `python3`.
 fn python_description() -> Option<Value> {
-    let output = match Command::new("python3").arg("-c").arg(SCRIPT).arg(msgs_py()).output() {
+    let output = match Command::new("python3").arg(script()).arg(msgs_py()).output() {
         Ok(output) => output,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return None,
         Err(e) => panic!("could not run python3: {e}"),
