@@ -53,6 +53,30 @@ pub const MAX_FIELD_CELLS: usize = 1 << 18;
 /// per activation array, so that the fields of all persons fit in a bounded amount of memory.
 pub const MAX_TOTAL_CELLS: usize = 1 << 21;
 
+/// When the daemon runs the recogniser (`daemon.tick_mode`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum TickMode {
+    /// On a fixed interval of `1 / rate_hz` (the paper's 10 Hz); every tick advances the fields by
+    /// `recognizer.dt_secs`. A cue waits for the next tick.
+    #[default]
+    Fixed,
+    /// As soon as cues arrive (after draining every input), at most once per `event_min_interval_secs`, and
+    /// after `1 / rate_hz` without a tick; each tick advances the fields by the time since the previous tick,
+    /// at most `recognizer.dt_secs`.
+    Event,
+}
+
+impl TickMode {
+    /// The name used in the config.
+    pub fn name(self) -> &'static str {
+        match self {
+            TickMode::Fixed => "fixed",
+            TickMode::Event => "event",
+        }
+    }
+}
+
 /// The `[daemon]` table. `Default` is the shipped preset.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -60,7 +84,12 @@ pub struct DaemonConfig {
     /// Prefix of the service names (`<prefix>/cues`, ...).
     pub service_prefix: String,
     /// Recogniser ticks per second; must equal `1 / recognizer.dt_secs` (the field advances `dt_secs` per tick).
+    /// In event mode the least tick rate: a tick at the latest one period after the previous one.
     pub rate_hz: f64,
+    /// When to tick: `"fixed"` (every `1 / rate_hz`) or `"event"` (on cues, and every `1 / rate_hz` without).
+    pub tick_mode: TickMode,
+    /// In event mode, the least time between two ticks, seconds (bounds the tick rate under a flood of cues).
+    pub event_min_interval_secs: f64,
     /// Rate of `<prefix>/field` and of the recorded grid and scene, Hz; 0 turns them off.
     pub field_rate_hz: f64,
     /// The person whose field is published (the `FieldInfo` header carries no person id).
@@ -87,6 +116,8 @@ impl Default for DaemonConfig {
         Self {
             service_prefix: orr_msgs::DEFAULT_PREFIX.to_owned(),
             rate_hz: 10.0,
+            tick_mode: TickMode::Fixed,
+            event_min_interval_secs: 0.001,
             field_rate_hz: 2.0,
             field_person_id: 0,
             status_rate_hz: 1.0,
@@ -121,6 +152,16 @@ impl DaemonConfig {
                     "must equal 1 / recognizer.dt_secs = {expected} Hz (the field advances dt_secs per tick), got {}",
                     self.rate_hz
                 ),
+            );
+        }
+        let period = 1.0 / self.rate_hz;
+        if !(self.event_min_interval_secs.is_finite()
+            && self.event_min_interval_secs >= 0.0
+            && self.event_min_interval_secs <= period)
+        {
+            return bad(
+                "event_min_interval_secs",
+                format!("must be in [0, 1 / rate_hz = {period}] s, got {}", self.event_min_interval_secs),
             );
         }
         if !(self.field_rate_hz.is_finite() && self.field_rate_hz >= 0.0 && self.field_rate_hz <= self.rate_hz) {
@@ -298,5 +339,19 @@ mod tests {
         let e = err("[recognizer]\ndt_secs = 0.05\n");
         assert!(e.contains("daemon.rate_hz"), "{e}");
         assert!(Config::from_toml_str("[recognizer]\ndt_secs = 0.05\n[daemon]\nrate_hz = 20.0\n").is_ok());
+        assert!(err("[daemon]\ntick_mode = \"events\"\n").contains("tick_mode"));
+        assert!(err("[daemon]\nevent_min_interval_secs = -0.001\n").contains("daemon.event_min_interval_secs"));
+        assert!(err("[daemon]\nevent_min_interval_secs = 0.2\n").contains("daemon.event_min_interval_secs"));
+    }
+
+    #[test]
+    fn the_tick_mode_defaults_to_fixed_and_renders() {
+        assert_eq!(Config::default().daemon.tick_mode, TickMode::Fixed);
+        let config = Config::from_toml_str("[daemon]\ntick_mode = \"event\"\n").unwrap();
+        assert_eq!(config.daemon.tick_mode, TickMode::Event);
+        assert_eq!(config.daemon.event_min_interval_secs, 0.001);
+        let text = config.to_toml_string();
+        assert!(text.contains("tick_mode = \"event\""), "{text}");
+        assert_eq!(Config::from_toml_str(&text).unwrap(), config);
     }
 }

@@ -1,8 +1,9 @@
 //! `orr-daemon`: the object reference recognition service over iceoryx2 shared memory.
 //!
 //! Perception processes publish object lists and gaze or pointing cues (`orr-msgs`), the service runs the
-//! recogniser (`orr-core`) at a fixed rate and publishes a referent per person per tick, the field at a lower
-//! rate and its counters; optionally it records everything to MCAP, and `replay` checks a recording bit for bit.
+//! recogniser (`orr-core`) at a fixed rate or, with `tick_mode = "event"`, as soon as cues arrive, and publishes
+//! a referent per person per tick, the field at a lower rate and its counters; optionally it records everything
+//! to MCAP, and `replay` checks a recording bit for bit.
 //!
 //! The pieces: [`config`] (the `[daemon]` table next to orr-core's `[recognizer]`), [`pipeline`] (validation,
 //! counting and recognition without I/O, shared by the service and the replay), [`service`] (the iceoryx2

@@ -7,7 +7,32 @@ use std::collections::BTreeMap;
 use orr_core::{Cue as CoreCue, CueError, Object as CoreObject, ObjectError, Ray, Recognizer, Referent, State};
 use orr_msgs::{CUE_KIND_POINT, Cue, Limits, ObjectList, RejectReason, Status};
 
-use crate::config::Config;
+use crate::config::{Config, TickMode};
+
+/// The least time the fields advance in an event-mode tick, seconds: a tick at the same time as the previous
+/// one (two wake-ups within a clock tick, or a clock held after stepping backwards) still advances by 1 ns, so
+/// that every tick is a valid Euler step (`Recognizer::step_for` needs `dt > 0`).
+pub const MIN_EVENT_DT_SECS: f64 = 1e-9;
+
+/// How far the fields advance in a tick at `now_ns` after the previous tick at `prev_ns` (both the tick times
+/// the recogniser was given, so the same in the service and in a replay of its recording).
+///
+/// - [`TickMode::Fixed`]: `dt_secs`, whatever the spacing (the daemon ticks every `dt_secs`).
+/// - [`TickMode::Event`]: the time since the previous tick, at least [`MIN_EVENT_DT_SECS`] and at most
+///   `dt_secs`, so the Euler step never grows beyond the configured one (a long gap, or the first tick after
+///   time 0, advances by `dt_secs`).
+///
+/// The elapsed time is taken in integer nanoseconds and converted once, so it is the same bit for bit wherever
+/// it is computed.
+pub fn field_dt_secs(mode: TickMode, dt_secs: f64, prev_ns: i64, now_ns: i64) -> f64 {
+    match mode {
+        TickMode::Fixed => dt_secs,
+        TickMode::Event => {
+            let elapsed_ns = now_ns.saturating_sub(prev_ns).max(0);
+            (elapsed_ns as f64 / 1e9).clamp(MIN_EVENT_DT_SECS, dt_secs)
+        }
+    }
+}
 
 /// Why an input was refused: the counted reason and a human-readable detail.
 #[derive(Debug, Clone, PartialEq)]
@@ -51,6 +76,8 @@ pub struct Pipeline {
     cues: BTreeMap<(u32, u8), CueView>,
     referents: Vec<orr_msgs::Referent>,
     tick: u64,
+    tick_mode: TickMode,
+    last_dt_secs: f64,
 }
 
 impl Pipeline {
@@ -74,6 +101,8 @@ impl Pipeline {
             cues: BTreeMap::new(),
             referents: Vec::new(),
             tick: 0,
+            tick_mode: config.daemon.tick_mode,
+            last_dt_secs: 0.0,
         })
     }
 
@@ -210,14 +239,19 @@ impl Pipeline {
     }
 
     /// Runs one tick at `now_ns` (clamped so time never goes backwards; the time used is returned with the
-    /// referents, one per tracked person, as wire messages).
+    /// referents, one per tracked person, as wire messages). The fields advance by [`field_dt_secs`] of the
+    /// config's tick mode, from the previous tick's time to this one: the service and `replay` both come here
+    /// with the same tick times, so they advance by the same steps.
     pub fn tick(&mut self, now_ns: i64) -> (i64, &[orr_msgs::Referent]) {
-        let now_ns = now_ns.max(self.recognizer.now_ns());
+        let prev_ns = self.recognizer.now_ns();
+        let now_ns = now_ns.max(prev_ns);
+        let dt_secs = field_dt_secs(self.tick_mode, self.recognizer.config().dt_secs, prev_ns, now_ns);
+        self.last_dt_secs = dt_secs;
         self.tick += 1;
         self.status.ticks += 1;
         let tick = self.tick;
         self.referents.clear();
-        if let Ok(referents) = self.recognizer.step_at(now_ns) {
+        if let Ok(referents) = self.recognizer.step_for(now_ns, dt_secs) {
             self.referents.extend(referents.iter().map(|r| to_wire(r, tick)));
         }
         let persons: Vec<u32> = self.recognizer.persons().collect();
@@ -228,6 +262,16 @@ impl Pipeline {
     /// The referents of the last tick.
     pub fn referents(&self) -> &[orr_msgs::Referent] {
         &self.referents
+    }
+
+    /// The tick mode the pipeline was built for.
+    pub fn tick_mode(&self) -> TickMode {
+        self.tick_mode
+    }
+
+    /// How far the fields advanced in the last tick, seconds (0 before the first).
+    pub fn last_dt_secs(&self) -> f64 {
+        self.last_dt_secs
     }
 
     /// The daemon's tick counter (the same as [`orr_msgs::Referent::tick`] of the last tick).
@@ -384,6 +428,93 @@ mod tests {
         assert_eq!(p.label(2), Some("cup"));
         assert_eq!(p.status().rejected_total, 4);
         assert_eq!(p.status().rejected(RejectReason::OverCapacity), 1);
+    }
+
+    fn event_config() -> Config {
+        let mut config = Config::default();
+        config.daemon.tick_mode = TickMode::Event;
+        config
+    }
+
+    #[test]
+    fn the_field_dt_is_the_elapsed_tick_time_capped_at_dt_in_event_mode() {
+        let dt = 0.1;
+        assert_eq!(field_dt_secs(TickMode::Fixed, dt, 0, 1_000), dt);
+        assert_eq!(field_dt_secs(TickMode::Fixed, dt, 1_000, 1_000), dt);
+        assert_eq!(field_dt_secs(TickMode::Event, dt, 1_000, 1_000 + 2_500_000), 0.0025);
+        assert_eq!(field_dt_secs(TickMode::Event, dt, 5, 5 + 100_000_000), dt);
+        assert_eq!(field_dt_secs(TickMode::Event, dt, 0, 1_700_000_000_000_000_000), dt, "the first tick");
+        assert_eq!(field_dt_secs(TickMode::Event, dt, 7, 7 + 350_000_000), dt, "a long gap is capped");
+        assert_eq!(field_dt_secs(TickMode::Event, dt, 7, 7), MIN_EVENT_DT_SECS, "same time: the least step");
+        assert_eq!(field_dt_secs(TickMode::Event, dt, 9, 7), MIN_EVENT_DT_SECS, "never backwards");
+    }
+
+    #[test]
+    fn event_ticks_advance_the_field_by_the_time_between_them() {
+        let mut p = Pipeline::new(&event_config()).unwrap();
+        let t0 = 1_700_000_000_000_000_000_i64;
+        let list = ObjectList::from_objects(t0, &[Object::new(2, 1.5, 0.5, 0.04)]).unwrap();
+        p.on_objects(&list, t0).unwrap();
+        p.on_cue(&Cue::point(t0, 0, MODALITY_POINTING, 1.5, 0.5), t0).unwrap();
+        p.tick(t0);
+        assert_eq!(p.last_dt_secs(), 0.1, "the first tick advances one configured step");
+        let (now, _) = p.tick(t0 + 3_000_000);
+        assert_eq!(now, t0 + 3_000_000);
+        assert_eq!(p.last_dt_secs(), 0.003);
+        p.tick(t0 + 3_000_000);
+        assert_eq!(p.last_dt_secs(), MIN_EVENT_DT_SECS);
+        p.tick(t0 + 503_000_000);
+        assert_eq!(p.last_dt_secs(), 0.1, "capped at recognizer.dt_secs");
+        // A tick time before the last is held at the last (the clock stepped back).
+        let (now, _) = p.tick(t0);
+        assert_eq!(now, t0 + 503_000_000);
+        assert_eq!(p.last_dt_secs(), MIN_EVENT_DT_SECS);
+    }
+
+    #[test]
+    fn event_ticks_every_dt_are_fixed_ticks_bit_for_bit() {
+        let (mut fixed, mut event) =
+            (Pipeline::new(&Config::default()).unwrap(), Pipeline::new(&event_config()).unwrap());
+        let t0 = 1_700_000_000_000_000_000_i64;
+        let list =
+            ObjectList::from_objects(t0, &[Object::new(1, 0.5, 0.5, 0.04), Object::new(2, 1.5, 0.5, 0.04)]).unwrap();
+        for p in [&mut fixed, &mut event] {
+            p.on_objects(&list, t0).unwrap();
+        }
+        for k in 0..30 {
+            let now = t0 + k * 100_000_000;
+            let x = if k < 15 { 1.5 } else { 0.5 };
+            for p in [&mut fixed, &mut event] {
+                p.on_cue(&Cue::point(now, 0, MODALITY_POINTING, x, 0.5), now).unwrap();
+            }
+            let a: Vec<u8> = fixed.tick(now).1.iter().flat_map(|r| bytes_of(r).to_vec()).collect();
+            let b: Vec<u8> = event.tick(now).1.iter().flat_map(|r| bytes_of(r).to_vec()).collect();
+            assert_eq!(a, b, "tick {k}");
+        }
+        assert_eq!(event.referents()[0].object(), Some(1));
+    }
+
+    #[test]
+    fn event_ticks_are_deterministic_and_recognise() {
+        let run = || {
+            let mut p = Pipeline::new(&event_config()).unwrap();
+            let t0 = 1_700_000_000_000_000_000_i64;
+            let list = ObjectList::from_objects(t0, &[Object::new(2, 1.5, 0.5, 0.04)]).unwrap();
+            p.on_objects(&list, t0).unwrap();
+            let mut out = Vec::new();
+            let mut now = t0;
+            // Cues at an irregular 20-45 ms; a tick on each.
+            for k in 0..200_i64 {
+                now += 20_000_000 + (k * 7_919 % 26) * 1_000_000;
+                p.on_cue(&Cue::point(now, 0, MODALITY_POINTING, 1.49, 0.51), now).unwrap();
+                out.extend(p.tick(now).1.iter().flat_map(|r| bytes_of(r).to_vec()));
+            }
+            (out, p.referents()[0])
+        };
+        let (a, last) = run();
+        assert_eq!(a, run().0);
+        assert_eq!(last.state, orr_msgs::STATE_RECOGNIZED);
+        assert_eq!(last.object(), Some(2));
     }
 
     #[test]

@@ -231,3 +231,65 @@ pub fn command(files: &[PathBuf]) -> anyhow::Result<bool> {
     }
     Ok(report.mismatches == 0)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::TickMode;
+    use crate::record::Recorder;
+    use orr_msgs::{MODALITY_POINTING, Object};
+
+    /// Runs irregular cues through an event-mode pipeline, recording under `recorded` (the config written into
+    /// the file), and returns the file.
+    fn record_event_session(name: &str, recorded: &Config) -> PathBuf {
+        let mut config = Config::default();
+        config.daemon.tick_mode = TickMode::Event;
+        let path = std::env::temp_dir().join(format!("orr-daemon-replay-{name}-{}.mcap", std::process::id()));
+        let mut rec = Recorder::create(&path, recorded).unwrap();
+        let mut p = Pipeline::new(&config).unwrap();
+        let t0 = 1_700_000_000_000_000_000_i64;
+        let list =
+            ObjectList::from_objects(t0, &[Object::new(1, 0.5, 0.5, 0.04), Object::new(2, 1.5, 0.5, 0.04)]).unwrap();
+        let outcome = p.on_objects(&list, t0);
+        rec.objects(&list, t0, &outcome).unwrap();
+        let mut now = t0;
+        for k in 0..120_i64 {
+            // Cue-driven ticks 1-30 ms apart, with a timer tick (100 ms later, no cue) now and then.
+            now += 1_000_000 + (k * 7_919 % 30) * 1_000_000 + 123;
+            if k % 17 != 16 {
+                let x = if k < 60 { 1.5 } else { 0.5 };
+                let cue = Cue::point(now, 0, MODALITY_POINTING, x, 0.5);
+                let outcome = p.on_cue(&cue, now + 50_000);
+                rec.cue(&cue, now + 50_000, &outcome).unwrap();
+            } else {
+                now += 100_000_000;
+            }
+            let (tick_ns, refs) = p.tick(now + 80_000);
+            let refs: Vec<(Referent, Option<String>)> = refs.iter().map(|r| (*r, None)).collect();
+            rec.tick(p.tick_count(), tick_ns, &refs).unwrap();
+        }
+        assert_eq!(p.referents()[0].object(), Some(1));
+        rec.finish().unwrap();
+        path
+    }
+
+    #[test]
+    fn an_event_mode_recording_replays_bit_for_bit_with_its_mode() {
+        let mut config = Config::default();
+        config.daemon.tick_mode = TickMode::Event;
+        let path = record_event_session("event", &config);
+        let buf = std::fs::read(&path).unwrap();
+        assert_eq!(recorded_config(&buf).unwrap().0.daemon.tick_mode, TickMode::Event, "the mode is recorded");
+        let report = replay(std::slice::from_ref(&path)).unwrap();
+        assert_eq!(report.mismatches, 0, "{:?}", report.details);
+        assert_eq!(report.ticks, 120);
+        assert!(report.referents >= 119, "{report:?}");
+        let _ = std::fs::remove_file(&path);
+
+        // The same ticks replayed as fixed ticks (every one a full dt) do not match: the mode matters.
+        let path = record_event_session("as-fixed", &Config::default());
+        let report = replay(std::slice::from_ref(&path)).unwrap();
+        assert!(report.mismatches > 0, "{report:?}");
+        let _ = std::fs::remove_file(&path);
+    }
+}

@@ -12,7 +12,7 @@ use orr_msgs::{
 };
 
 use crate::clock::realtime_ns;
-use crate::config::Config;
+use crate::config::{Config, TickMode};
 use crate::foxglove::{self, GridGeometry, SceneObject};
 use crate::pipeline::{CueView, Pipeline};
 use crate::ratelimit::RejectLog;
@@ -145,7 +145,12 @@ pub fn run(config: &Config) -> anyhow::Result<()> {
     let _cue_guard = waitset.attach_notification(&cue_listener).context("attaching the cue listener")?;
     let _object_guard = waitset.attach_notification(&object_listener).context("attaching the object listener")?;
     let period = config.daemon.tick_period();
-    let tick_guard = waitset.attach_interval(period).context("attaching the tick interval")?;
+    let event_mode = config.daemon.tick_mode == TickMode::Event;
+    // Fixed mode ticks on the WaitSet's interval. Event mode has no interval: it waits with a timeout until the
+    // next tick is due (one period after the last tick, or the minimum spacing after it when cues are waiting).
+    let tick_guard =
+        if event_mode { None } else { Some(waitset.attach_interval(period).context("attaching the tick interval")?) };
+    let min_interval = Duration::from_secs_f64(config.daemon.event_min_interval_secs);
 
     let started = Instant::now();
     let field_every = if config.daemon.field_rate_hz > 0.0 {
@@ -153,6 +158,11 @@ pub fn run(config: &Config) -> anyhow::Result<()> {
     } else {
         None
     };
+    // Event mode ticks irregularly, so the field goes out by tick time rather than every k-th tick.
+    let field_period_ns = (config.daemon.field_rate_hz > 0.0).then(|| (1e9 / config.daemon.field_rate_hz) as i64);
+    let mut next_field_ns = i64::MIN;
+    // Event mode: an accepted cue is waiting for a tick (deferred by the minimum spacing).
+    let mut cue_pending = false;
     let status_period = Duration::from_secs_f64(1.0 / config.daemon.status_rate_hz);
     let summary_period = Duration::from_secs_f64(config.daemon.summary_secs);
     let flush_period = Duration::from_secs_f64(config.daemon.record_flush_secs);
@@ -169,6 +179,7 @@ pub fn run(config: &Config) -> anyhow::Result<()> {
     tracing::info!(
         prefix = services.prefix(),
         rate_hz = config.daemon.rate_hz,
+        tick_mode = config.daemon.tick_mode.name(),
         field_rate_hz = config.daemon.field_rate_hz,
         record = ?recorder.as_ref().and_then(|r| r.path()).map(|p| p.display().to_string()),
         "orr-daemon running"
@@ -176,12 +187,20 @@ pub fn run(config: &Config) -> anyhow::Result<()> {
 
     let outcome = loop {
         let mut tick_due = false;
-        let result = waitset.wait_and_process_once(|id| {
-            if id.has_event_from(&tick_guard) {
-                tick_due = true;
+        let result = match &tick_guard {
+            Some(guard) => waitset.wait_and_process_once(|id| {
+                if id.has_event_from(guard) {
+                    tick_due = true;
+                }
+                CallbackProgression::Continue
+            }),
+            None => {
+                let wait = if cue_pending { min_interval } else { period };
+                let deadline = last_tick.unwrap_or(started) + wait;
+                let timeout = deadline.saturating_duration_since(Instant::now());
+                waitset.wait_and_process_once_with_timeout(|_| CallbackProgression::Continue, timeout)
             }
-            CallbackProgression::Continue
-        });
+        };
         // Drain every listener on every wake-up: an undrained one wakes the WaitSet again at once.
         for listener in [&cue_listener, &object_listener] {
             if let Err(e) = listener.try_wait(|_| {}) {
@@ -215,8 +234,9 @@ pub fn run(config: &Config) -> anyhow::Result<()> {
                     drop(sample);
                     let recv_ns = realtime_ns();
                     let outcome = pipeline.on_cue(&cue, recv_ns);
-                    if let Err(r) = &outcome {
-                        reject_log.warn(r.reason, &r.detail);
+                    match &outcome {
+                        Ok(()) => cue_pending = event_mode,
+                        Err(r) => reject_log.warn(r.reason, &r.detail),
                     }
                     record(&mut recorder, |rec| rec.cue(&cue, recv_ns, &outcome));
                 }
@@ -228,7 +248,12 @@ pub fn run(config: &Config) -> anyhow::Result<()> {
             }
         }
 
+        if event_mode {
+            let since = Instant::now().saturating_duration_since(last_tick.unwrap_or(started));
+            tick_due = (cue_pending && since >= min_interval) || since >= period;
+        }
         if tick_due {
+            cue_pending = false;
             let mono = Instant::now();
             if last_tick.is_some_and(|t| mono.duration_since(t) > period.mul_f64(1.5)) {
                 pipeline.status_mut().tick_overruns += 1;
@@ -253,7 +278,18 @@ pub fn run(config: &Config) -> anyhow::Result<()> {
                     .collect();
                 record(&mut recorder, |rec| rec.tick(tick, now_ns, &labelled));
             }
-            if field_every.is_some_and(|k| tick % k == 0) {
+            let field_due = if event_mode {
+                field_period_ns.is_some_and(|p| {
+                    let due = now_ns >= next_field_ns;
+                    if due {
+                        next_field_ns = now_ns.saturating_add(p);
+                    }
+                    due
+                })
+            } else {
+                field_every.is_some_and(|k| tick % k == 0)
+            };
+            if field_due {
                 let values = pipeline.recognizer().field(field_person).map_or(rest_field.as_slice(), |f| f.u());
                 let info = FieldInfo {
                     stamp_ns: now_ns,

@@ -3,6 +3,7 @@
 
 mod bad_input;
 mod cli;
+mod event_mode;
 mod faults;
 mod fuzz_regressions;
 mod load;
