@@ -157,7 +157,8 @@ pub struct Referent {
     pub object_id: Option<u32>,
     /// The object the field's peak selects this tick, if any.
     pub candidate_id: Option<u32>,
-    /// Consecutive ticks the candidate has been selected.
+    /// How long the candidate has been selected without a break, in configured ticks (`dt_secs`) of field time,
+    /// rounded up: consecutive ticks at a fixed rate.
     pub streak: u32,
     /// Softmax mass (Eq. 7) of the field around the candidate, in [0, 1]; 0 without a candidate.
     pub confidence: f32,
@@ -188,7 +189,8 @@ struct Person {
     cues: Vec<Option<ActiveCue>>,
     stimulus: Vec<f32>,
     candidate: Option<u32>,
-    streak: u32,
+    /// Field time the candidate has been selected without a break, nanoseconds.
+    streak_ns: i64,
     recognized: Option<u32>,
     last_active_ns: i64,
 }
@@ -325,7 +327,7 @@ impl Recognizer {
             }
             if p.candidate.is_some_and(|id| !self.objects.contains_key(&id)) {
                 p.candidate = None;
-                p.streak = 0;
+                p.streak_ns = 0;
             }
         }
     }
@@ -438,7 +440,7 @@ impl Recognizer {
                     cues: vec![None; count],
                     stimulus: vec![0.0; self.grid.cells()],
                     candidate: None,
-                    streak: 0,
+                    streak_ns: 0,
                     recognized: None,
                     last_active_ns: cue.stamp_ns,
                 },
@@ -471,7 +473,7 @@ impl Recognizer {
 
     /// Runs one tick at time `now_ns` in which the fields advance by `dt_secs` instead of the configured tick: for
     /// callers that tick on events rather than at a fixed rate (the daemon's event mode). The n-consecutive rule
-    /// still counts ticks.
+    /// counts field time in configured ticks, so n selections mean the same time whatever the event rate.
     ///
     /// # Errors
     /// [`TimeError`] if `now_ns` is before the current time; [`TimeError`] too (with `requested_ns` = `now_ns`) if
@@ -519,6 +521,9 @@ impl Recognizer {
         let timeout_ns = (self.config.cue_timeout_secs * 1e9).round() as i64;
         let forget_ns = (self.config.person_forget_secs * 1e9).round() as i64;
         let theta = self.config.field.theta as f32;
+        // At least 1 ns each, so a streak always grows and the division below is defined.
+        let tick_ns = ((self.config.dt_secs * 1e9).round() as i64).max(1);
+        let dt_ns = ((dt_secs * 1e9).round() as i64).max(1);
         let temperature = self.config.recognition.softmax_temperature as f32;
         let mut forgotten = Vec::new();
         for (&person_id, p) in &mut self.persons {
@@ -568,15 +573,18 @@ impl Recognizer {
             } else {
                 None
             };
-            p.streak = match candidate {
+            // The streak is field time in configured ticks, rounded up: at a fixed rate it counts ticks; when the
+            // caller ticks on events (`step_for`), n selections still mean n ticks' worth of time, not n events.
+            p.streak_ns = match candidate {
                 None => 0,
-                Some(id) if p.candidate == Some(id) => p.streak.saturating_add(1),
-                Some(_) => 1,
+                Some(id) if p.candidate == Some(id) => p.streak_ns.saturating_add(dt_ns),
+                Some(_) => dt_ns,
             };
+            let streak = u32::try_from((p.streak_ns + tick_ns - 1) / tick_ns).unwrap_or(u32::MAX);
             p.candidate = candidate;
             if !active {
                 p.recognized = None;
-            } else if p.streak >= self.config.recognition.n_consecutive {
+            } else if streak >= self.config.recognition.n_consecutive {
                 p.recognized = candidate;
             }
             // Confidence and ambiguity from the softmax mass around each object.
@@ -611,7 +619,7 @@ impl Recognizer {
                 state,
                 object_id: p.recognized,
                 candidate_id: candidate,
-                streak: p.streak,
+                streak,
                 confidence: confidence.min(1.0),
                 ambiguity,
                 runner_up_id,

@@ -284,3 +284,26 @@ fn step_for_advances_the_field_by_the_given_time() {
     assert!(rec.step_for(30_000_000, 0.0).is_err() && rec.step_for(30_000_000, f64::NAN).is_err());
     assert_eq!(rec.tick(), 1, "refused steps change nothing");
 }
+
+#[test]
+fn n_selections_mean_n_ticks_of_field_time_whatever_the_event_rate() {
+    let mut rec = recognizer(false);
+    let a = centre(&rec, 2);
+    let (mut first_selected, mut recognised) = (None, None);
+    for k in 1..=2000_i64 {
+        let now = k * 1_000_000; // an event every millisecond
+        rec.observe(Cue::point(POINTING, a.0, a.1).at(now)).unwrap();
+        let r = rec.step_for(now, 0.001).unwrap()[0];
+        if r.candidate_id == Some(2) && first_selected.is_none() {
+            first_selected = Some(now);
+            assert_eq!(r.streak, 1, "the first selection counts as one tick: {r:?}");
+        }
+        if r.state == State::Recognized {
+            recognised = Some(now);
+            break;
+        }
+    }
+    let held_ns = recognised.unwrap() - first_selected.unwrap();
+    // n = 3 at dt = 0.1 s: the selection must hold for more than two ticks of field time, not three events.
+    assert!((200_000_000..=201_000_000).contains(&held_ns), "held {held_ns} ns");
+}
