@@ -1,11 +1,12 @@
-//! The engines agree at a bench size where the FFT engine splits its passes over threads.
+//! The engines agree on a grid large enough that the FFT engine splits its passes over threads.
 
 use dnf_core::{Border, ConvPlan, Engine, KernelSpec, Length};
 
 #[test]
-fn parallel_fft_matches_direct_at_200x100() {
-    let kernel = KernelSpec::PaperEq2 { sigma: Length::Cells(0.7) }.build(0.01, 1e-4).expect("kernel");
-    let (rows, cols) = (100, 200);
+fn parallel_fft_matches_direct_on_a_1024_square_grid() {
+    // A small kernel keeps the direct reference cheap; the FFT's work depends on the grid, not the kernel.
+    let kernel = KernelSpec::Gaussian { c: 1.0, sigma: Length::Cells(0.6) }.build(0.01, 1e-4).expect("kernel");
+    let (rows, cols) = (1024, 1024);
     let input: Vec<f32> = (0..rows * cols).map(|i| ((i * 7919) % 1000) as f32 / 1000.0).collect();
     let mut outs = Vec::new();
     for engine in [Engine::Direct, Engine::Fft] {

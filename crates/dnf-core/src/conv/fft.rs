@@ -12,6 +12,9 @@ use rustfft::FftPlanner;
 use rayon::prelude::*;
 
 use super::{Border, ConvScratch, PARALLEL_MIN_WORK};
+
+/// FFT plans with at least this much work (`8 n log2 n`) split their passes over rayon's threads.
+const FFT_PARALLEL_MIN_WORK: f64 = (PARALLEL_MIN_WORK as f64) * 64.0;
 use crate::Kernel;
 
 #[derive(Clone)]
@@ -96,8 +99,10 @@ impl Fft {
             c2r: rplanner.plan_fft_inverse(fc),
             col_fwd: cplanner.plan_fft_forward(fr),
             col_inv: cplanner.plan_fft_inverse(fr),
-            // Same unit as the other engines' threshold: about 8 n log2 n multiply-adds per convolution.
-            parallel: 8.0 * (fr * fc) as f64 * ((fr * fc) as f64).log2() >= PARALLEL_MIN_WORK as f64,
+            // About 8 n log2 n multiply-adds per convolution, against a threshold far above the other engines':
+            // on the 2-core machine of docs/PERFORMANCE.md the two-thread FFT was slower than one thread at
+            // 200 x 100 (200 vs 141 us) and 400 x 200 (742 vs 622 us), so it is kept for far larger grids.
+            parallel: 8.0 * (fr * fc) as f64 * ((fr * fc) as f64).log2() >= FFT_PARALLEL_MIN_WORK,
         };
         // The kernel wrapped into fr x fc (offsets modulo the size: exact for periodic borders of any kernel size).
         let mut wrapped = vec![0.0_f32; fr * fc];
