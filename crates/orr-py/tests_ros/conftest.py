@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import multiprocessing
 import os
+import random
 import signal
 import socket
 import subprocess
@@ -36,9 +37,18 @@ def daemon_binary() -> Path:
 
 
 def free_port() -> int:
-    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
-        s.bind(("127.0.0.1", 0))
-        return int(s.getsockname()[1])
+    """A free port below Linux's ephemeral range (32768 and up by default), so that no socket the system hands out
+    on its own (ROS nodes bind their XML-RPC servers to port 0) can take it between this check and roscore."""
+    rng = random.Random(f"{os.getpid()}-{uuid.uuid4().hex}")
+    for _ in range(200):
+        port = rng.randrange(20000, 32000)
+        with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
+            try:
+                s.bind(("127.0.0.1", port))
+            except OSError:
+                continue
+            return port
+    raise RuntimeError("no free port in 20000..32000")
 
 
 def unique_prefix() -> str:
@@ -95,17 +105,31 @@ class Ros:
     def log(self, name: str) -> str:
         return self.logs[name].read_text(errors="replace")
 
+    def _use_port(self, port: int) -> None:
+        self.port = port
+        self.uri = f"http://127.0.0.1:{port}"
+        self.env["ROS_MASTER_URI"] = self.uri
+
     def start_master(self) -> subprocess.Popen[bytes]:
-        proc = self.spawn("roscore", ["roscore", "-p", str(self.port)])
         deadline = time.monotonic() + 30
-        while True:
-            try:
-                self._master("getPid")
+        for attempt in range(3):
+            proc = self.spawn("roscore", ["roscore", "-p", str(self.port)])
+            while True:
+                try:
+                    self._master("getPid")
+                    break
+                except Exception:
+                    if proc.poll() is not None or time.monotonic() > deadline:
+                        break
+                    time.sleep(0.2)
+            if proc.poll() is None and time.monotonic() <= deadline:
                 break
-            except Exception:
-                if proc.poll() is not None or time.monotonic() > deadline:
-                    pytest.fail(f"roscore on port {self.port} did not start:\n{self.log('roscore')}")
-                time.sleep(0.2)
+            # A port taken between the check and roscore's bind: try another one (bounded), else fail loudly.
+            if attempt < 2 and "already in use" in self.log("roscore") and time.monotonic() < deadline:
+                stop(proc)
+                self._use_port(free_port())
+                continue
+            pytest.fail(f"roscore on port {self.port} did not start:\n{self.log('roscore')}")
         # rosout comes up a moment after the master; the nodes log to it.
         while "/rosout" not in self.node_names() and time.monotonic() < deadline:
             time.sleep(0.2)
