@@ -440,14 +440,3 @@ pub fn wait_until(timeout: Duration, mut done: impl FnMut() -> bool) -> bool {
         std::thread::sleep(Duration::from_millis(20));
     }
 }
-
-/// Whether the machine is busier than it has cores (the 1-minute load average of `/proc/loadavg` above the
-/// number of CPUs): timing bounds that hold on a quiet machine (tick jitter, overruns) are then only reported.
-pub fn machine_busy() -> bool {
-    let load: f64 = std::fs::read_to_string("/proc/loadavg")
-        .ok()
-        .and_then(|s| s.split_whitespace().next().and_then(|v| v.parse().ok()))
-        .unwrap_or(0.0);
-    let cpus = std::thread::available_parallelism().map_or(1, std::num::NonZero::get);
-    load > cpus as f64
-}

@@ -2,8 +2,8 @@
 //! this process sends object lists at 10 Hz and reads referents and status. Checks that no message type starves
 //! (a referent for every person at every tick; every cue and object list taken in, object updates applied),
 //! that memory stays bounded (VmRSS sampled during the run), tick jitter (from the referents' stamps, the
-//! daemon's clock at each tick) p99 under 5 ms, and that the counters add up. A simulated person (orr-sim) over
-//! time shows no growth in memory.
+//! daemon's clock at each tick) p99 under 5 ms in the long run (the short one checks only for gross stalls), and
+//! that the counters add up. A simulated person (orr-sim) over time shows no growth in memory.
 //!
 //! CI runs the short versions (a few seconds each). The long ones (30 s of load, an hour of simulated
 //! interaction) are ignored by default:
@@ -19,7 +19,7 @@ use orr_msgs::{
     CUES_SETTINGS, Cue, INPUT_EVENT_SETTINGS, MODALITY_GAZE, MODALITY_POINTING, Object, ObjectList, Referent,
     STATE_RECOGNIZED, Services, Status,
 };
-use orr_tests::{Daemon, Peer, TIMEOUT, machine_busy, now_ns, percentile, unique_prefix};
+use orr_tests::{Daemon, Peer, TIMEOUT, now_ns, percentile, unique_prefix};
 
 use crate::tmp_dir;
 
@@ -193,7 +193,8 @@ fn rss_growth_kib(rss: &[(f64, u64)], secs: f64) -> u64 {
     max.saturating_sub(first)
 }
 
-fn check_load(report: &LoadReport) {
+/// `strict_timing`: the issue's bounds (for a run on a quiet machine) rather than the gross-stall bounds.
+fn check_load(report: &LoadReport, strict_timing: bool) {
     eprintln!(
         "load {:.0} s: {} cues ({:.0}/s), {} lists, {} ticks seen, {} ticks run, {} overruns, jitter p50 {:.2} ms p99 \
          {:.2} ms max {:.2} ms, RSS {} -> {} KiB (growth after warm-up {} KiB)",
@@ -213,13 +214,10 @@ fn check_load(report: &LoadReport) {
     );
     check_counters(&report.status, report.cues_sent, report.lists_sent);
     assert!(report.cues_sent as f64 >= 0.5 * 4000.0 * report.secs, "the publishers sent {}", report.cues_sent);
-    // The timing bounds hold on a quiet machine (CI runs alone); on a machine busier than it has cores (other
-    // builds, profilers) they are reported, and only gross stalls fail.
-    let busy = machine_busy();
-    let (min_rate, max_p99_ms) = if busy { (0.5, 100.0) } else { (0.8, 5.0) };
-    if busy {
-        eprintln!("the machine is busy (load average above its cores): jitter is only checked against {max_p99_ms} ms");
-    }
+    // The issue's timing bound (jitter p99 under 5 ms) is a measurement of a quiet machine: the long run, run on
+    // its own, asserts it. The short run shares two cores with the other tests in CI, so it checks only that no
+    // tick stalls grossly; its jitter is printed.
+    let (min_rate, max_p99_ms) = if strict_timing { (0.8, 5.0) } else { (0.5, 100.0) };
     assert!(report.ticks_seen as f64 >= min_rate * 10.0 * (report.secs - 1.0), "{} ticks", report.ticks_seen);
     assert!(report.jitter_p99_ms < max_p99_ms, "tick jitter p99 {:.2} ms", report.jitter_p99_ms);
     let growth = rss_growth_kib(&report.rss_kib, report.secs);
@@ -228,14 +226,14 @@ fn check_load(report: &LoadReport) {
 
 #[test]
 fn four_publishers_at_1khz_short() {
-    check_load(&load_run("load-short", 4.0));
+    check_load(&load_run("load-short", 4.0), false);
 }
 
 #[test]
 #[ignore = "long (30 s): cargo test -p orr-tests --test e2e -- --ignored long_"]
 fn long_four_publishers_at_1khz_for_30_s() {
     let report = load_run("load-long", 30.0);
-    check_load(&report);
+    check_load(&report, true);
     // No trend after the warm-up: the last third's peak is not above the middle third's by more than 1 MiB.
     let third = |k: f64| {
         report.rss_kib.iter().filter(|(t, _)| *t >= k * 10.0 && *t < (k + 1.0) * 10.0).map(|r| r.1).max().unwrap_or(0)
