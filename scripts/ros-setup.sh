@@ -16,9 +16,10 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 venv="$root/.venv-ros"
 syspy=/usr/bin/python3
 
-# 1. The Debian packages: ROS 1 (roscore, roslaunch, rostopic), rospy and the message packages the bridge
-#    uses, and venv for Debian's python.
-packages=(ros-core python3-rospy python3-geometry-msgs python3-visualization-msgs python3-nav-msgs
+# 1. The Debian packages: ROS 1 (roscore, roslaunch, rostopic), rospack (`rospack find`; ros-core does not
+#    pull it in when recommends are off), rospy and the message packages the bridge uses, and venv for
+#    Debian's python.
+packages=(ros-core rospack-tools python3-rospy python3-geometry-msgs python3-visualization-msgs python3-nav-msgs
     python3-std-msgs python3-venv)
 missing=()
 for p in "${packages[@]}"; do
