@@ -47,20 +47,25 @@ impl std::fmt::Debug for Fft {
     }
 }
 
-/// Relative cost of an FFT of length `n` (`n log2 n` times a penalty per factor 5 or 7), or `None` if `n` has a
+/// Relative cost of an FFT of length `n` (`n log2 n` times a penalty per factor 3, 5 or 7), or `None` if `n` has a
 /// prime factor above 7.
 ///
-/// rustfft has hand-written AVX butterflies and radix-2/3 mixed-radix steps that make lengths of the form
-/// `2^a 3^b` about twice as fast per point as lengths with factors 5 or 7 (measured on the benches' machine: 32
-/// points 0.41 ns/point against 30 points 1.36; 256 real points 0.87 against 252 points 1.67); the penalties
-/// below make the choice prefer them when the padding they cost is small.
+/// rustfft's hand-written AVX butterflies make powers of two the fastest per point, factors of 3 a little slower,
+/// one factor of 5 about as cheap as a 3, and a second 5 or any 7 far slower. Measured on the benches' machine
+/// (rustfft 6, f32, complex, ns per point): 32: 0.41, 30: 1.70, 54: 0.57, 64: 0.47, 150: 1.75, 160: 0.77,
+/// 162: 0.90, 192: 0.78, 250: 2.17, 256: 0.88, 320: 0.81, 324: 1.25, 512: 0.83. The penalties below reproduce
+/// the order of those numbers, so the padded sizes prefer 160 to 162 and 320 to 324.
 fn fft_cost(n: usize) -> Option<f64> {
     let mut m = n;
     let mut penalty = 1.0;
-    for (p, extra) in [(2, 0.0), (3, 0.0), (5, 0.3), (7, 0.6)] {
+    let mut fives = 0;
+    for (p, extra) in [(2, 0.0), (3, 0.05), (5, 0.1), (7, 0.6)] {
         while m.is_multiple_of(p) {
             m /= p;
-            penalty += extra;
+            if p == 5 {
+                fives += 1;
+            }
+            penalty += if p == 5 && fives > 1 { 0.6 } else { extra };
         }
     }
     (m == 1).then(|| n as f64 * (n as f64).log2().max(1.0) * penalty)
