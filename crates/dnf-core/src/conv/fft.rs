@@ -58,14 +58,13 @@ impl std::fmt::Debug for Fft {
 fn fft_cost(n: usize) -> Option<f64> {
     let mut m = n;
     let mut penalty = 1.0;
-    let mut fives = 0;
-    for (p, extra) in [(2, 0.0), (3, 0.05), (5, 0.1), (7, 0.6)] {
+    // (factor, penalty of its first occurrence, of each further one)
+    for (p, first, more) in [(2, 0.0, 0.0), (3, 0.05, 0.05), (5, 0.1, 0.6), (7, 0.6, 0.6)] {
+        let mut seen = false;
         while m.is_multiple_of(p) {
             m /= p;
-            if p == 5 {
-                fives += 1;
-            }
-            penalty += if p == 5 && fives > 1 { 0.6 } else { extra };
+            penalty += if seen { more } else { first };
+            seen = true;
         }
     }
     (m == 1).then(|| n as f64 * (n as f64).log2().max(1.0) * penalty)
