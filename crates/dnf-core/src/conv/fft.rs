@@ -297,3 +297,17 @@ fn tiles(
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::fast_len;
+
+    #[test]
+    fn padded_lengths_follow_the_measured_speeds() {
+        // The paper size (20 + 10 rows, 40 + 10 columns), 1 cm (100 + 51, 200 + 51), 5 mm (200 + 102, 400 + 102).
+        let picked: Vec<usize> = [30, 50, 151, 251, 302, 502].into_iter().map(fast_len).collect();
+        assert_eq!(picked, [32, 54, 160, 256, 320, 512]);
+        // Two factors of 5 (250) or a 7 lose to a slightly longer power of two.
+        assert_eq!(fast_len(245), 256);
+    }
+}
