@@ -1,0 +1,153 @@
+"""One frame to cues: MediaPipe landmarks to pointing and gaze rays, camera frame then table frame."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import List, Optional, Tuple
+
+import numpy as np
+import numpy.typing as npt
+
+from orr import adapters
+from orr._orr import OrrError
+from orr.adapters import Ray, Transform
+from orr.perception import geometry
+from orr.perception._deps import PerceptionError
+from orr.perception.camera import Intrinsics
+from orr.perception.pose import Landmarks, PoseEstimator
+
+__all__ = ["FrontEnd", "PersonCues"]
+
+# Landmarks at least this visible place the body by PnP (monocular depth).
+_PNP_VISIBILITY = 0.5
+
+
+@dataclass(frozen=True)
+class PersonCues:
+    """The rays of one person in one frame, table frame, and where they meet the table (None: no ray or a miss)."""
+
+    person_id: int
+    pointing: Optional[Ray]
+    gaze: Optional[Ray]
+    pointing_hit: Optional[Tuple[float, float]]
+    gaze_hit: Optional[Tuple[float, float]]
+    landmarks: Landmarks
+
+
+def _hit(ray: Optional[Ray]) -> Optional[Tuple[float, float]]:
+    return None if ray is None else ray.hit_table()
+
+
+class FrontEnd:
+    """Landmarks of each frame to table-frame rays.
+
+    ``pointing`` is ``"elbow-wrist"`` (the paper's and the adapters') or ``"shoulder-wrist"``. An arm is used
+    when its shoulder, elbow and wrist are at least ``min_visibility`` visible. Depth is monocular (MediaPipe's
+    metric world landmarks placed by PnP, the head by PnP of a generic face) unless a depth image aligned with
+    the frame is passed to ``process`` (``depth_scale`` metres per unit: 0.001 for millimetres).
+    """
+
+    def __init__(
+        self,
+        camera: Intrinsics,
+        table_from_camera: Transform,
+        *,
+        pointing: str = "elbow-wrist",
+        min_visibility: float = 0.8,
+        max_people: int = 1,
+        static_images: bool = False,
+        depth_scale: float = 0.001,
+    ) -> None:
+        if pointing not in geometry.POINTING_METHODS:
+            raise ValueError(f"pointing must be one of {geometry.POINTING_METHODS}, got {pointing!r}")
+        if not 0.0 <= min_visibility <= 1.0:
+            raise ValueError(f"min_visibility must be in [0, 1], got {min_visibility}")
+        if not (math.isfinite(depth_scale) and depth_scale > 0):
+            raise ValueError(f"depth_scale must be finite and > 0 metres per unit, got {depth_scale}")
+        self.camera = camera
+        self.table_from_camera = table_from_camera
+        self.pointing = pointing
+        self.min_visibility = min_visibility
+        self.depth_scale = depth_scale
+        self._estimator = PoseEstimator(max_people=max_people, static_images=static_images)
+
+    def close(self) -> None:
+        """Frees the MediaPipe graphs."""
+        self._estimator.close()
+
+    def __enter__(self) -> "FrontEnd":
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    def process(self, bgr: npt.NDArray[np.uint8], depth: Optional[npt.NDArray[np.generic]] = None) -> List[PersonCues]:
+        """The people found in one BGR frame and their rays in the table frame."""
+        if depth is not None and depth.shape[:2] != bgr.shape[:2]:
+            raise PerceptionError(f"the depth image {depth.shape[:2]} must be aligned with the frame {bgr.shape[:2]}")
+        out = []
+        for person in self._estimator.detect(bgr):
+            pointing = self.pointing_ray_camera(person, depth)
+            gaze = self.gaze_ray_camera(person, depth)
+            pointing_t = None if pointing is None else pointing.transformed(self.table_from_camera)
+            gaze_t = None if gaze is None else gaze.transformed(self.table_from_camera)
+            out.append(PersonCues(person.person_id, pointing_t, gaze_t, _hit(pointing_t), _hit(gaze_t), person))
+        return out
+
+    def keypoints_px(self, person: Landmarks) -> Optional[npt.NDArray[np.float64]]:
+        """COCO-17 keypoints in pixels ``(17, 2)``, NaN where less than ``min_visibility`` visible."""
+        if person.pose_px is None or person.visibility is None:
+            return None
+        k = geometry.coco_from_mediapipe(person.pose_px).copy()
+        k[geometry.coco_from_mediapipe(person.visibility[:, None])[:, 0] < self.min_visibility] = np.nan
+        return k
+
+    def pointing_ray_camera(self, person: Landmarks, depth: Optional[npt.NDArray[np.generic]] = None) -> Optional[Ray]:
+        """The pointing ray in the camera frame, or None without a visible arm."""
+        k2d = self.keypoints_px(person)
+        if k2d is None or person.visibility is None or person.pose_px is None:
+            return None
+        c = self.camera
+        try:
+            if depth is not None:
+                d = np.asarray(depth, dtype=np.float64)
+                if self.pointing == "elbow-wrist":
+                    return adapters.pointing_ray_from_depth(
+                        k2d, d, fx=c.fx, fy=c.fy, cx=c.cx, cy=c.cy, depth_scale=self.depth_scale
+                    )
+                k3d = np.full((17, 3), np.nan)
+                for i in np.flatnonzero(np.all(np.isfinite(k2d), axis=1)):
+                    u, v = k2d[i]
+                    try:
+                        z = adapters._depth_at(d, u, v, 2) * self.depth_scale
+                    except OrrError:
+                        continue
+                    k3d[i] = adapters.backproject(u, v, z, fx=c.fx, fy=c.fy, cx=c.cx, cy=c.cy)
+                return geometry.pointing_ray(k3d, method=self.pointing)
+            if person.world_m is None:
+                return None
+            placed = geometry.place_world_landmarks(
+                person.world_m, person.pose_px, person.visibility >= _PNP_VISIBILITY, self.camera
+            )
+            k3d = geometry.coco_from_mediapipe(placed)
+            k3d[~np.all(np.isfinite(k2d), axis=1)] = np.nan
+            return geometry.pointing_ray(k3d, method=self.pointing)
+        except (OrrError, PerceptionError):
+            # No arm with a visible shoulder, elbow and wrist, no depth there, or too few landmarks for PnP.
+            return None
+
+    def gaze_ray_camera(self, person: Landmarks, depth: Optional[npt.NDArray[np.generic]] = None) -> Optional[Ray]:
+        """The head-pose gaze ray in the camera frame, or None without a face."""
+        if person.face_px is None:
+            return None
+        eyes_m = None
+        try:
+            if depth is not None:
+                u, v = person.face_px[2:4].mean(axis=0)
+                z = adapters._depth_at(np.asarray(depth, dtype=np.float64), float(u), float(v), 2) * self.depth_scale
+                c = self.camera
+                eyes_m = adapters.backproject(float(u), float(v), z, fx=c.fx, fy=c.fy, cx=c.cx, cy=c.cy)
+            return geometry.gaze_ray(person.face_px, self.camera, eyes_m=eyes_m)
+        except (OrrError, PerceptionError):
+            return None

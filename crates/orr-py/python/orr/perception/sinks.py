@@ -1,0 +1,113 @@
+"""Where the cues go: a running orr-daemon through ``orr.Client``, or an in-process ``orr.Recognizer``."""
+
+from __future__ import annotations
+
+import time
+from typing import Any, Dict, List, Optional, Sequence, Tuple
+
+import orr
+from orr._orr import CueError
+from orr.perception._deps import PerceptionError
+from orr.perception.frontend import PersonCues
+
+__all__ = ["DaemonSink", "RecognizerSink", "Referents"]
+
+# person id -> (state, object id)
+Referents = Dict[int, Tuple[str, Optional[int]]]
+
+
+def _rays(person: PersonCues) -> List[Tuple[str, Any]]:
+    """The person's rays that meet the table (a miss is not sent: the daemon would reject it as ray_away)."""
+    out = []
+    if person.pointing is not None and person.pointing_hit is not None:
+        out.append(("pointing", person.pointing))
+    if person.gaze is not None and person.gaze_hit is not None:
+        out.append(("gaze", person.gaze))
+    return out
+
+
+class DaemonSink:
+    """Sends table-frame rays to ``orr-daemon run --service-prefix PREFIX`` and reads its referents."""
+
+    def __init__(self, prefix: str, *, wait_secs: float = 5.0) -> None:
+        from orr.client import Client
+
+        try:
+            self._client = Client(prefix)
+        except ImportError as e:
+            raise PerceptionError(f"orr.Client needs the iceoryx2 wheel ({e}): pip install \"orr[perception]\"") from None
+        try:
+            self._client.wait_for_daemon(timeout=wait_secs)
+        except TimeoutError as e:
+            self._client.close()
+            raise PerceptionError(str(e)) from None
+        self.sent = 0
+
+    def set_objects(self, objects: Sequence[orr.Object]) -> None:
+        """Publishes the complete object list."""
+        self._client.set_objects(objects)
+
+    def frame(self, people: Sequence[PersonCues], time_ns: int) -> List[Any]:
+        """Sends the frame's rays (stamped now: the daemon's clock) and returns the referents that arrived since."""
+        del time_ns
+        for person in people:
+            for kind, ray in _rays(person):
+                send = self._client.pointing_ray if kind == "pointing" else self._client.gaze_ray
+                send(ray.origin, ray.direction, person_id=person.person_id)
+                self.sent += 1
+        return list(self._client.referents(timeout=0.0))
+
+    def close(self) -> None:
+        """Releases the client's shared memory."""
+        self._client.close()
+
+
+class RecognizerSink:
+    """Feeds an in-process ``orr.Recognizer`` that ticks at its ``dt_secs`` on the source's clock."""
+
+    def __init__(self, config: Optional[orr.RecognizerConfig] = None) -> None:
+        self.recognizer = orr.Recognizer(config or orr.RecognizerConfig.paper())
+        self._dt_ns = round(self.recognizer.config.dt * 1e9)
+        self._t0_ns: Optional[int] = None
+        self.sent = 0
+        self.missed = 0
+
+    def set_objects(self, objects: Sequence[orr.Object]) -> None:
+        """Sets the objects."""
+        self.recognizer.set_objects(list(objects))
+
+    def frame(self, people: Sequence[PersonCues], time_ns: int) -> List[Any]:
+        """Observes the frame's rays, then ticks up to the frame's time; returns the referents of those ticks."""
+        if self._t0_ns is None:
+            self._t0_ns = time_ns
+        rec = self.recognizer
+        for person in people:
+            for kind, ray in _rays(person):
+                observe = rec.observe_pointing_ray if kind == "pointing" else rec.observe_gaze_ray
+                try:
+                    # Today a ray that misses the table raises CueError; later versions return None for it.
+                    observe(ray.origin, ray.direction, person_id=person.person_id)
+                    self.sent += 1
+                except CueError:
+                    self.missed += 1
+        refs: List[Any] = []
+        while rec.now_ns + self._dt_ns <= time_ns - self._t0_ns:
+            refs.extend(rec.step_all())
+        return refs
+
+    def close(self) -> None:
+        """Nothing to release."""
+
+
+def wall_clock_pacer() -> Any:
+    """A function that sleeps until a source time (ns since the first frame) has passed on the wall clock."""
+    start: List[float] = []
+
+    def wait(source_ns: int) -> None:
+        if not start:
+            start.append(time.monotonic() - source_ns / 1e9)
+        delay = start[0] + source_ns / 1e9 - time.monotonic()
+        if delay > 0:
+            time.sleep(delay)
+
+    return wait
