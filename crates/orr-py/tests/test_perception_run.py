@@ -1,0 +1,141 @@
+"""`python -m orr.perception run` end to end: frames from a video file through MediaPipe and the front end,
+cues to the real orr-daemon (or an in-process recogniser), a referent out; and its errors."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+from typing import List
+
+import numpy as np
+import pytest
+
+cv2 = pytest.importorskip("cv2", reason="the perception extra is not installed (scripts/perception-setup.sh)")
+pytest.importorskip("mediapipe", reason="the perception extra is not installed (scripts/perception-setup.sh)")
+skimage_data = pytest.importorskip("skimage.data", reason="scikit-image (the astronaut photograph) is not installed")
+
+from _daemon import running_daemon, unique_prefix  # noqa: E402
+
+# A table facing the astronaut, 20 cm in front of the camera, and three objects 60 cm apart along it: her head
+# ray, roughly toward the camera, meets the table near the camera's axis, at the middle object (id 2).
+CALIBRATION = "[recognizer.table_from_camera]\ntranslation_m = [1.0, 0.5, -0.2]\nrotation_rpy_rad = [0.0, 0.0, 0.0]\n"
+OBJECTS = "".join(
+    f'[[objects]]\nid = {i}\nx_m = {x}\ny_m = 0.6\nradius_m = 0.05\nlabel = "object {i}"\n\n' for i, x in ((1, 0.4), (2, 1.0), (3, 1.6))
+)
+
+
+@pytest.fixture(scope="module")
+def scene(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """A 4 s video (10 frames per second) of the astronaut, the calibration and the objects."""
+    d = tmp_path_factory.mktemp("perception-run")
+    bgr = cv2.cvtColor(skimage_data.astronaut(), cv2.COLOR_RGB2BGR)
+    writer = cv2.VideoWriter(str(d / "astronaut.avi"), cv2.VideoWriter_fourcc(*"MJPG"), 10.0, (bgr.shape[1], bgr.shape[0]))
+    for _ in range(40):
+        writer.write(bgr)
+    writer.release()
+    (d / "table.toml").write_text(CALIBRATION)
+    (d / "objects.toml").write_text(OBJECTS)
+    return d
+
+
+def _run(*args: str, timeout: float = 300.0) -> "subprocess.CompletedProcess[str]":
+    return subprocess.run(
+        [sys.executable, "-m", "orr.perception", "run", *args], capture_output=True, text=True, timeout=timeout,
+        env={**os.environ, "GLOG_minloglevel": "2"},
+    )
+
+
+def _common(scene: Path) -> List[str]:
+    return ["--video", str(scene / "astronaut.avi"), "--calibration", str(scene / "table.toml"), "--objects", str(scene / "objects.toml")]
+
+
+def test_frames_from_a_file_reach_the_daemon_and_a_referent_comes_out(scene: Path) -> None:
+    prefix = unique_prefix("perception")
+    annotated = scene / "annotated.avi"
+    with running_daemon(prefix):
+        run = _run(*_common(scene), "--service-prefix", prefix, "--annotate", str(annotated))
+    assert run.returncode == 0, run.stderr[-3000:]
+    assert "person 0: recognized 2" in run.stdout, run.stdout + run.stderr[-2000:]
+    assert "a person in 40" in run.stderr and "rays sent 40" in run.stderr
+    # The annotated video has every frame, and the drawing changed them.
+    cap = cv2.VideoCapture(str(annotated))
+    frames = []
+    while True:
+        ok, frame = cap.read()
+        if not ok:
+            break
+        frames.append(frame)
+    assert len(frames) == 40
+    original = cv2.cvtColor(skimage_data.astronaut(), cv2.COLOR_RGB2BGR)
+    assert np.mean(np.abs(frames[-1].astype(int) - original.astype(int)) > 60) > 0.005
+
+
+def test_in_process_recognises_the_same_object_at_the_same_frame_every_time(scene: Path) -> None:
+    first = _run(*_common(scene), "--in-process")
+    assert first.returncode == 0, first.stderr[-3000:]
+    assert "person 0: recognized 2" in first.stdout
+    again = _run(*_common(scene), "--in-process")
+    assert again.stdout == first.stdout
+
+
+def test_shoulder_wrist_and_calibration_from_markers_need_what_they_need(scene: Path) -> None:
+    # The astronaut's arms are out of the frame: no pointing hits either way. Calibrating from the first frame
+    # needs the four markers, which the photograph lacks: exit 2, naming them.
+    run = _run(*_common(scene)[:2], "--in-process", "--pointing", "shoulder-wrist", "--marker-size-m", "0.1", "--table", "2x1")
+    assert run.returncode == 2
+    assert "ids 0, 1, 2, 3 not found" in run.stderr and "Traceback" not in run.stderr
+
+
+@pytest.mark.parametrize(
+    ("make", "args", "code", "message"),
+    [
+        ("text", ["--video", "{d}/not-a-video.avi"], 1, "cannot read video"),
+        ("none", ["--video", "{d}/missing.mp4"], 1, "does not exist"),
+        ("none", ["--camera", "57"], 1, "no camera at index 57"),
+        ("grey", ["--images", "{d}/grey"], 1, "no person found in 3 frames"),
+        ("none", ["--images", "{d}/empty"], 1, "holds no"),
+        ("none", ["--video", "{scene}/astronaut.avi", "--service-prefix", "{prefix}", "--wait-for-daemon", "0.3"], 1, "no orr-daemon"),
+        ("none", ["--video", "{scene}/astronaut.avi", "--in-process", "--intrinsics", "500,500"], 2, "--camera must have 4"),
+    ],
+)
+def test_run_errors_are_one_line_without_a_traceback(
+    scene: Path, tmp_path: Path, make: str, args: List[str], code: int, message: str
+) -> None:
+    (tmp_path / "empty").mkdir()
+    if make == "text":
+        (tmp_path / "not-a-video.avi").write_text("this is not a video\n")
+    if make == "grey":
+        (tmp_path / "grey").mkdir()
+        for i in range(3):
+            cv2.imwrite(str(tmp_path / "grey" / f"{i:03d}.png"), np.full((240, 320, 3), 128, np.uint8))
+    fill = {"d": str(tmp_path), "scene": str(scene), "prefix": unique_prefix("nodaemon")}
+    argv = [a.format(**fill) for a in args]
+    if "--calibration" not in argv:
+        argv += ["--calibration", str(scene / "table.toml"), "--objects", str(scene / "objects.toml")]
+    if not any(a in argv for a in ("--in-process", "--service-prefix")):
+        argv.append("--in-process")
+    run = _run(*argv)
+    assert run.returncode == code, run.stderr[-2000:]
+    assert message in run.stderr, run.stderr[-2000:]
+    assert "Traceback" not in run.stderr
+
+
+def test_without_mediapipe_the_error_names_the_extra(scene: Path) -> None:
+    code = (
+        "import runpy, sys; sys.modules['mediapipe'] = None; sys.argv = ['orr.perception', 'run', '--in-process', "
+        f"'--video', {str(scene / 'astronaut.avi')!r}, '--calibration', {str(scene / 'table.toml')!r}, "
+        f"'--objects', {str(scene / 'objects.toml')!r}]; runpy.run_module('orr.perception', run_name='__main__')"
+    )
+    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert run.returncode == 1
+    assert "needs MediaPipe" in run.stderr and "perception extra" in run.stderr and "Traceback" not in run.stderr
+
+
+def test_importing_orr_does_not_import_mediapipe_or_opencv() -> None:
+    code = (
+        "import sys, orr, orr.adapters, orr.perception, orr.perception.cli; "
+        "assert 'mediapipe' not in sys.modules and 'cv2' not in sys.modules, sorted(sys.modules)"
+    )
+    subprocess.run([sys.executable, "-c", code], check=True, timeout=60)
