@@ -48,7 +48,8 @@ def render(
     size: Tuple[int, int] = IMAGE_SIZE,
 ) -> npt.NDArray[np.uint8]:
     """A BGR image of the table seen by ``camera`` at ``table_from_camera``: markers 0-3 at the table's corners
-    (the issue's layout) but those in ``omit``, plus ``markers`` (id to centre, table frame, same side) on a grey canvas."""
+    (the issue's layout) but those in ``omit``, plus ``markers`` (id to centre, table frame, same side) on a grey canvas.
+    """
     cam = table_from_camera.inverse()
     rvec = cv2.Rodrigues(cam.rotation)[0]
     tvec = cam.translation
@@ -60,7 +61,12 @@ def render(
     for marker_id, corners in squares.items():
         tile = cv2.copyMakeBorder(
             cv2.aruco.generateImageMarker(dictionary, marker_id, _MARKER_PX),
-            _QUIET_PX, _QUIET_PX, _QUIET_PX, _QUIET_PX, cv2.BORDER_CONSTANT, value=255,
+            _QUIET_PX,
+            _QUIET_PX,
+            _QUIET_PX,
+            _QUIET_PX,
+            cv2.BORDER_CONSTANT,
+            value=255,
         )
         centre = corners.mean(axis=0)
         outer = centre + (corners - centre) * grow
@@ -72,14 +78,20 @@ def render(
         mask = cv2.warpPerspective(np.full_like(tile, 255), h, size, flags=cv2.INTER_LINEAR)
         alpha = mask.astype(np.float32) / 255.0
         canvas = (canvas * (1 - alpha) + warped * alpha).astype(np.uint8)
-    return cv2.cvtColor(canvas, cv2.COLOR_GRAY2BGR)
+    return np.asarray(cv2.cvtColor(canvas, cv2.COLOR_GRAY2BGR), dtype=np.uint8)
 
 
-def project(table_from_camera: Transform, points_m: npt.ArrayLike, camera: Intrinsics = CAMERA) -> npt.NDArray[np.float64]:
+def project(
+    table_from_camera: Transform, points_m: npt.ArrayLike, camera: Intrinsics = CAMERA
+) -> npt.NDArray[np.float64]:
     """Pixels ``(n, 2)`` of table-frame points ``(n, 3)``."""
     cam = table_from_camera.inverse()
     px, _ = cv2.projectPoints(
-        np.asarray(points_m, np.float64).reshape(-1, 3), cv2.Rodrigues(cam.rotation)[0], cam.translation, camera.matrix, camera.dist_coeffs
+        np.asarray(points_m, np.float64).reshape(-1, 3),
+        cv2.Rodrigues(cam.rotation)[0],
+        cam.translation,
+        camera.matrix,
+        camera.dist_coeffs,
     )
     return np.asarray(px, np.float64).reshape(-1, 2)
 

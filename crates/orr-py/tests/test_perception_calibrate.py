@@ -61,7 +61,12 @@ def _hide_part_of_marker_2(table_from_camera: Transform) -> Callable[[Image], Im
         out = img.copy()
         for quad in (
             [[cx, cy, 0], [cx + 2 * cell, cy, 0], [cx + 2 * cell, cy + 2 * cell, 0], [cx, cy + 2 * cell, 0]],
-            [[cx + h + 0.2 * cell, cy - 2 * h, 0], [cx + 2 * h, cy - 2 * h, 0], [cx + 2 * h, cy + 2 * h, 0], [cx + h + 0.2 * cell, cy + 2 * h, 0]],
+            [
+                [cx + h + 0.2 * cell, cy - 2 * h, 0],
+                [cx + 2 * h, cy - 2 * h, 0],
+                [cx + 2 * h, cy + 2 * h, 0],
+                [cx + h + 0.2 * cell, cy + 2 * h, 0],
+            ],
         ):
             cv2.fillPoly(out, [scenes.project(table_from_camera, quad).astype(np.int32)], (200, 200, 200))
         return out
@@ -83,7 +88,9 @@ CONDITIONS: Dict[str, Callable[[Transform], Callable[[Image], Image]]] = {
 def test_the_camera_pose_comes_back_within_1_cm_and_half_a_degree(eye: str, condition: str) -> None:
     truth = scenes.look_at(EYES[eye], TARGET)
     image = CONDITIONS[condition](truth)(scenes.render(truth))
-    cal = calibrate_table(image, scenes.CAMERA, marker_size_m=scenes.MARKER_M, width_m=scenes.WIDTH_M, depth_m=scenes.DEPTH_M)
+    cal = calibrate_table(
+        image, scenes.CAMERA, marker_size_m=scenes.MARKER_M, width_m=scenes.WIDTH_M, depth_m=scenes.DEPTH_M
+    )
     assert scenes.translation_error_m(cal.table_from_camera, truth) < 0.01
     assert scenes.rotation_error_deg(cal.table_from_camera, truth) < 0.5
     assert 0.0 < cal.reprojection_error_px < 1.0
@@ -93,8 +100,12 @@ def test_a_wrong_marker_size_moves_the_camera_in_proportion() -> None:
     # The scale of the scene comes from the marker size: halving it halves the camera's distance to the table.
     truth = scenes.look_at(EYES["front"], TARGET)
     image = scenes.render(truth)
-    right = calibrate_table(image, scenes.CAMERA, marker_size_m=scenes.MARKER_M, width_m=scenes.WIDTH_M, depth_m=scenes.DEPTH_M)
-    half = calibrate_table(image, scenes.CAMERA, marker_size_m=scenes.MARKER_M / 2, width_m=scenes.WIDTH_M / 2, depth_m=scenes.DEPTH_M / 2)
+    right = calibrate_table(
+        image, scenes.CAMERA, marker_size_m=scenes.MARKER_M, width_m=scenes.WIDTH_M, depth_m=scenes.DEPTH_M
+    )
+    half = calibrate_table(
+        image, scenes.CAMERA, marker_size_m=scenes.MARKER_M / 2, width_m=scenes.WIDTH_M / 2, depth_m=scenes.DEPTH_M / 2
+    )
     assert half.table_from_camera.translation == pytest.approx(right.table_from_camera.translation / 2, abs=1e-3)
 
 
@@ -155,9 +166,14 @@ def test_objects_come_from_markers_with_ids_of_10_and_above() -> None:
 
 def test_objects_load_from_a_toml_list(tmp_path: Path) -> None:
     good = tmp_path / "objects.toml"
-    good.write_text('[[objects]]\nid = 1\nx_m = 0.5\ny_m = 0.4\nradius_m = 0.04\nlabel = "cup"\n\n[[objects]]\nid = 2\nx_m = 1.5\ny_m = 0.5\nradius_m = 0.05\n')
+    good.write_text(
+        '[[objects]]\nid = 1\nx_m = 0.5\ny_m = 0.4\nradius_m = 0.04\nlabel = "cup"\n\n[[objects]]\nid = 2\nx_m = 1.5\ny_m = 0.5\nradius_m = 0.05\n'
+    )
     objects = load_objects(good)
-    assert [(o.id, o.x, o.y, o.radius, o.label) for o in objects] == [(1, 0.5, 0.4, 0.04, "cup"), (2, 1.5, 0.5, 0.05, "")]
+    assert [(o.id, o.x, o.y, o.radius, o.label) for o in objects] == [
+        (1, 0.5, 0.4, 0.04, "cup"),
+        (2, 1.5, 0.5, 0.05, ""),
+    ]
     bad = tmp_path / "bad.toml"
     bad.write_text("[[objects]]\nid = 1\nx_m = 0.5\nradius_m = 0.04\n")
     with pytest.raises(orr.perception.PerceptionError, match=r"objects\[0\]: missing key 'y_m'"):
@@ -173,7 +189,9 @@ def test_objects_load_from_a_toml_list(tmp_path: Path) -> None:
 
 
 def _calibrate(*args: str) -> "subprocess.CompletedProcess[str]":
-    return subprocess.run([sys.executable, "-m", "orr.perception", "calibrate", *args], capture_output=True, text=True, timeout=120)
+    return subprocess.run(
+        [sys.executable, "-m", "orr.perception", "calibrate", *args], capture_output=True, text=True, timeout=120
+    )
 
 
 def _camera_arg() -> str:
@@ -190,27 +208,34 @@ def test_calibrate_prints_a_table_the_daemon_accepts(tmp_path: Path) -> None:
     assert run.returncode == 0, run.stderr
     assert "reprojection error" in run.stderr and "px RMS" in run.stderr
     table = tomllib.loads(run.stdout)["recognizer"]["table_from_camera"]
-    got = Transform.from_rpy(*table["rotation_rpy_rad"], table["translation_m"])
+    roll, pitch, yaw = table["rotation_rpy_rad"]
+    got = Transform.from_rpy(roll, pitch, yaw, table["translation_m"])
     assert scenes.translation_error_m(got, truth) < 0.01 and scenes.rotation_error_deg(got, truth) < 0.5
     # Inside a config, next to other tables, the real binary accepts it.
     config = tmp_path / "orr-daemon.toml"
     config.write_text('[daemon]\nservice_prefix = "calibrated"\n\n' + run.stdout)
     check = subprocess.run([str(daemon), "config", "check", str(config)], capture_output=True, text=True, timeout=60)
     assert check.returncode == 0, check.stdout + check.stderr
-    shown = subprocess.run([str(daemon), "config", "show", "--config", str(config)], capture_output=True, text=True, timeout=60)
+    shown = subprocess.run(
+        [str(daemon), "config", "show", "--config", str(config)], capture_output=True, text=True, timeout=60
+    )
     assert shown.returncode == 0, shown.stderr
     shown_table = tomllib.loads(shown.stdout)["recognizer"]["table_from_camera"]
     assert shown_table["translation_m"] == pytest.approx(table["translation_m"])
     # A broken table is refused by the same check, so the check above could fail.
     config.write_text(run.stdout.replace("translation_m = [", "translation_m = [1.0, "))
-    assert subprocess.run([str(daemon), "config", "check", str(config)], capture_output=True, timeout=60).returncode == 2
+    assert (
+        subprocess.run([str(daemon), "config", "check", str(config)], capture_output=True, timeout=60).returncode == 2
+    )
 
 
 def test_calibrate_out_writes_the_table_to_a_file(tmp_path: Path) -> None:
     image = tmp_path / "table.png"
     cv2.imwrite(str(image), scenes.render(scenes.look_at(EYES["front"], TARGET)))
     out = tmp_path / "table.toml"
-    run = _calibrate("--image", str(image), "--camera", _camera_arg(), "--marker-size-m", "0.1", "--table", "2x1", "--out", str(out))
+    run = _calibrate(
+        "--image", str(image), "--camera", _camera_arg(), "--marker-size-m", "0.1", "--table", "2x1", "--out", str(out)
+    )
     assert run.returncode == 0, run.stderr
     assert run.stdout == ""
     assert "[recognizer.table_from_camera]" in out.read_text()
@@ -235,7 +260,9 @@ def test_calibrate_exits_2_naming_the_missing_marker(tmp_path: Path) -> None:
         (["--image", "/nonexistent/table.png"], 1, "does not exist"),
     ],
 )
-def test_calibrate_errors_are_one_line_without_a_traceback(tmp_path: Path, args: list[str], code: int, message: str) -> None:
+def test_calibrate_errors_are_one_line_without_a_traceback(
+    tmp_path: Path, args: list[str], code: int, message: str
+) -> None:
     image = tmp_path / "table.png"
     cv2.imwrite(str(image), scenes.render(scenes.look_at(EYES["front"], TARGET)))
     base = {"--image": str(image), "--camera": _camera_arg(), "--marker-size-m": "0.1", "--table": "2.0x1.0"}

@@ -14,7 +14,7 @@ cv2 = pytest.importorskip("cv2", reason="the perception extra is not installed (
 
 from orr import adapters  # noqa: E402
 from orr.adapters import Ray  # noqa: E402
-from orr.perception import geometry  # noqa: E402
+from orr.perception import PerceptionError, geometry  # noqa: E402
 from orr.perception.camera import Intrinsics  # noqa: E402
 from orr.perception.pose import Landmarks  # noqa: E402
 
@@ -23,7 +23,9 @@ CAMERA = Intrinsics(600.0, 600.0, 320.0, 240.0)
 
 def _project(points: npt.NDArray[np.float64], camera: Intrinsics = CAMERA) -> npt.NDArray[np.float64]:
     """Pinhole projection of camera-frame points (n, 3)."""
-    return np.stack([camera.fx * points[:, 0] / points[:, 2] + camera.cx, camera.fy * points[:, 1] / points[:, 2] + camera.cy], 1)
+    return np.stack(
+        [camera.fx * points[:, 0] / points[:, 2] + camera.cx, camera.fy * points[:, 1] / points[:, 2] + camera.cy], 1
+    )
 
 
 def _angle_deg(a: npt.ArrayLike, b: npt.ArrayLike) -> float:
@@ -64,7 +66,14 @@ def test_the_mapping_to_coco_names_the_same_joints() -> None:
 
 @pytest.mark.parametrize(
     ("yaw_deg", "pitch_deg", "roll_deg"),
-    [(0.0, 0.0, 0.0), (25.0, 0.0, 0.0), (-30.0, 10.0, 0.0), (10.0, -35.0, 0.0), (15.0, -20.0, 12.0), (-40.0, 25.0, -8.0)],
+    [
+        (0.0, 0.0, 0.0),
+        (25.0, 0.0, 0.0),
+        (-30.0, 10.0, 0.0),
+        (10.0, -35.0, 0.0),
+        (15.0, -20.0, 12.0),
+        (-40.0, 25.0, -8.0),
+    ],
 )
 def test_head_pose_by_pnp_recovers_a_known_yaw_and_pitch(yaw_deg: float, pitch_deg: float, roll_deg: float) -> None:
     yaw, pitch, roll = (math.radians(a) for a in (yaw_deg, pitch_deg, roll_deg))
@@ -134,7 +143,7 @@ def test_world_landmarks_placed_by_pnp_land_where_the_camera_saw_them() -> None:
     assert np.abs(placed - camera_points).max() < 1e-6
     few = np.zeros(33, bool)
     few[:5] = True
-    with pytest.raises(geometry.PerceptionError, match="too few visible body landmarks"):
+    with pytest.raises(PerceptionError, match="too few visible body landmarks"):
         geometry.place_world_landmarks(person.world_m, person.pose_px, few, CAMERA)
 
 

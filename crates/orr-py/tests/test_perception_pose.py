@@ -6,6 +6,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import numpy.typing as npt
 import pytest
 
 cv2 = pytest.importorskip("cv2", reason="the perception extra is not installed (scripts/perception-setup.sh)")
@@ -18,7 +19,7 @@ from orr.perception.frontend import FrontEnd  # noqa: E402
 from orr.perception.pose import PoseEstimator  # noqa: E402
 
 
-def astronaut_bgr() -> np.ndarray:  # type: ignore[type-arg]
+def astronaut_bgr() -> npt.NDArray[np.uint8]:
     return np.ascontiguousarray(cv2.cvtColor(skimage_data.astronaut(), cv2.COLOR_RGB2BGR))
 
 

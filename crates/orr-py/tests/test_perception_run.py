@@ -22,7 +22,8 @@ from _daemon import running_daemon, unique_prefix  # noqa: E402
 # ray, roughly toward the camera, meets the table near the camera's axis, at the middle object (id 2).
 CALIBRATION = "[recognizer.table_from_camera]\ntranslation_m = [1.0, 0.5, -0.2]\nrotation_rpy_rad = [0.0, 0.0, 0.0]\n"
 OBJECTS = "".join(
-    f'[[objects]]\nid = {i}\nx_m = {x}\ny_m = 0.6\nradius_m = 0.05\nlabel = "object {i}"\n\n' for i, x in ((1, 0.4), (2, 1.0), (3, 1.6))
+    f'[[objects]]\nid = {i}\nx_m = {x}\ny_m = 0.6\nradius_m = 0.05\nlabel = "object {i}"\n\n'
+    for i, x in ((1, 0.4), (2, 1.0), (3, 1.6))
 )
 
 
@@ -31,7 +32,9 @@ def scene(tmp_path_factory: pytest.TempPathFactory) -> Path:
     """A 4 s video (10 frames per second) of the astronaut, the calibration and the objects."""
     d = tmp_path_factory.mktemp("perception-run")
     bgr = cv2.cvtColor(skimage_data.astronaut(), cv2.COLOR_RGB2BGR)
-    writer = cv2.VideoWriter(str(d / "astronaut.avi"), cv2.VideoWriter_fourcc(*"MJPG"), 10.0, (bgr.shape[1], bgr.shape[0]))
+    writer = cv2.VideoWriter(
+        str(d / "astronaut.avi"), cv2.VideoWriter_fourcc(*"MJPG"), 10.0, (bgr.shape[1], bgr.shape[0])
+    )
     for _ in range(40):
         writer.write(bgr)
     writer.release()
@@ -42,13 +45,23 @@ def scene(tmp_path_factory: pytest.TempPathFactory) -> Path:
 
 def _run(*args: str, timeout: float = 300.0) -> "subprocess.CompletedProcess[str]":
     return subprocess.run(
-        [sys.executable, "-m", "orr.perception", "run", *args], capture_output=True, text=True, timeout=timeout,
+        [sys.executable, "-m", "orr.perception", "run", *args],
+        capture_output=True,
+        text=True,
+        timeout=timeout,
         env={**os.environ, "GLOG_minloglevel": "2"},
     )
 
 
 def _common(scene: Path) -> List[str]:
-    return ["--video", str(scene / "astronaut.avi"), "--calibration", str(scene / "table.toml"), "--objects", str(scene / "objects.toml")]
+    return [
+        "--video",
+        str(scene / "astronaut.avi"),
+        "--calibration",
+        str(scene / "table.toml"),
+        "--objects",
+        str(scene / "objects.toml"),
+    ]
 
 
 def test_frames_from_a_file_reach_the_daemon_and_a_referent_comes_out(scene: Path) -> None:
@@ -83,7 +96,9 @@ def test_in_process_recognises_the_same_object_at_the_same_frame_every_time(scen
 def test_shoulder_wrist_and_calibration_from_markers_need_what_they_need(scene: Path) -> None:
     # The astronaut's arms are out of the frame: no pointing hits either way. Calibrating from the first frame
     # needs the four markers, which the photograph lacks: exit 2, naming them.
-    run = _run(*_common(scene)[:2], "--in-process", "--pointing", "shoulder-wrist", "--marker-size-m", "0.1", "--table", "2x1")
+    run = _run(
+        *_common(scene)[:2], "--in-process", "--pointing", "shoulder-wrist", "--marker-size-m", "0.1", "--table", "2x1"
+    )
     assert run.returncode == 2
     assert "ids 0, 1, 2, 3 not found" in run.stderr and "Traceback" not in run.stderr
 
@@ -96,8 +111,18 @@ def test_shoulder_wrist_and_calibration_from_markers_need_what_they_need(scene: 
         ("none", ["--camera", "57"], 1, "no camera at index 57"),
         ("grey", ["--images", "{d}/grey"], 1, "no person found in 3 frames"),
         ("none", ["--images", "{d}/empty"], 1, "holds no"),
-        ("none", ["--video", "{scene}/astronaut.avi", "--service-prefix", "{prefix}", "--wait-for-daemon", "0.3"], 1, "no orr-daemon"),
-        ("none", ["--video", "{scene}/astronaut.avi", "--in-process", "--intrinsics", "500,500"], 2, "--camera must have 4"),
+        (
+            "none",
+            ["--video", "{scene}/astronaut.avi", "--service-prefix", "{prefix}", "--wait-for-daemon", "0.3"],
+            1,
+            "no orr-daemon",
+        ),
+        (
+            "none",
+            ["--video", "{scene}/astronaut.avi", "--in-process", "--intrinsics", "500,500"],
+            2,
+            "--camera must have 4",
+        ),
     ],
 )
 def test_run_errors_are_one_line_without_a_traceback(

@@ -46,7 +46,7 @@ class Annotator:
         out = np.round(px.reshape(-1, 2))
         if not np.all(np.abs(out) < 1e5):
             return None
-        return out.astype(np.int32)
+        return np.asarray(out, dtype=np.int32)
 
     def draw(
         self,
@@ -63,11 +63,15 @@ class Annotator:
         recognized = {oid for state, oid in referents.values() if state == "recognized" and oid is not None}
         for o in objects:
             a = np.linspace(0.0, 2.0 * math.pi, 32)
-            ring = self._project(np.stack([o.x + o.radius * np.cos(a), o.y + o.radius * np.sin(a), np.zeros_like(a)], 1))
+            ring = self._project(
+                np.stack([o.x + o.radius * np.cos(a), o.y + o.radius * np.sin(a), np.zeros_like(a)], 1)
+            )
             if ring is not None:
                 chosen = o.id in recognized
                 cv.polylines(img, [ring], True, _REFERENT if chosen else _OBJECT, 4 if chosen else 2, cv.LINE_AA)
-                cv.putText(img, str(o.id), tuple(int(v) for v in ring[8]), cv.FONT_HERSHEY_SIMPLEX, 0.5, _OBJECT, 1, cv.LINE_AA)
+                cv.putText(
+                    img, str(o.id), tuple(int(v) for v in ring[8]), cv.FONT_HERSHEY_SIMPLEX, 0.5, _OBJECT, 1, cv.LINE_AA
+                )
         for p in people:
             if p.landmarks.pose_px is not None:
                 for i in _ARM_LANDMARKS:
@@ -80,7 +84,11 @@ class Annotator:
             for ray, hit, colour in ((p.pointing, p.pointing_hit, _POINTING), (p.gaze, p.gaze_hit, _GAZE)):
                 if ray is None:
                     continue
-                end = (hit[0], hit[1], 0.0) if hit is not None else tuple(np.add(ray.origin, 0.5 * np.asarray(ray.direction)))
+                end = (
+                    (hit[0], hit[1], 0.0)
+                    if hit is not None
+                    else tuple(np.add(ray.origin, 0.5 * np.asarray(ray.direction)))
+                )
                 seg = self._project(np.array([ray.origin, end]))
                 if seg is not None:
                     cv.line(img, tuple(int(v) for v in seg[0]), tuple(int(v) for v in seg[1]), colour, 2, cv.LINE_AA)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import importlib
 import time
 from pathlib import Path
 from typing import Any, Callable, Optional
@@ -18,9 +19,11 @@ WIDTH_PX, HEIGHT_PX = 640, 480
 
 def _astronaut_bgr() -> Any:
     try:
-        from skimage import data
+        data: Any = importlib.import_module("skimage.data")
     except ImportError:
-        raise PerceptionError("the default bench image is scikit-image's astronaut: pip install scikit-image, or pass --image") from None
+        raise PerceptionError(
+            "the default bench image is scikit-image's astronaut: pip install scikit-image, or pass --image"
+        ) from None
     return cv2().cvtColor(data.astronaut(), cv2().COLOR_RGB2BGR)
 
 
@@ -46,10 +49,14 @@ def run_bench(*, frames: int = 50, image: Optional[Path] = None) -> str:
     bgr = cv2().resize(bgr, (WIDTH_PX, HEIGHT_PX))
     camera = Intrinsics.guess(WIDTH_PX, HEIGHT_PX)
     table_from_camera = Transform.from_rpy(0.0, 0.0, 0.0, (1.0, 0.5, -0.2))
-    lines = [f"front end at {WIDTH_PX}x{HEIGHT_PX}, {frames} frames after one warm-up frame, one thread of MediaPipe each:"]
+    lines = [
+        f"front end at {WIDTH_PX}x{HEIGHT_PX}, {frames} frames after one warm-up frame, one thread of MediaPipe each:"
+    ]
     for mode, static in (("video (tracking)", False), ("still images (detect every frame)", True)):
         with FrontEnd(camera, table_from_camera, static_images=static) as front:
             people = front.process(bgr)
             fps = _fps(frames, lambda: front.process(bgr))
-        lines.append(f"  {mode}: {fps:.1f} frames per second ({1000.0 / fps:.1f} ms per frame), {len(people)} person(s)")
+        lines.append(
+            f"  {mode}: {fps:.1f} frames per second ({1000.0 / fps:.1f} ms per frame), {len(people)} person(s)"
+        )
     return "\n".join(lines)

@@ -75,7 +75,7 @@ def _gray(image: npt.NDArray[Any]) -> npt.NDArray[Any]:
     if img.ndim == 2:
         return img
     if img.ndim == 3 and img.shape[2] in (3, 4):
-        return cv2().cvtColor(img, cv2().COLOR_BGR2GRAY if img.shape[2] == 3 else cv2().COLOR_BGRA2GRAY)
+        return np.asarray(cv2().cvtColor(img, cv2().COLOR_BGR2GRAY if img.shape[2] == 3 else cv2().COLOR_BGRA2GRAY))
     raise ValueError(f"image must be grey (H, W) or BGR (H, W, 3), got shape {img.shape}")
 
 
@@ -228,7 +228,9 @@ def load_table_from_camera(path: Union[str, Path]) -> Transform:
     p = Path(path)
     table = _toml_load(p).get("recognizer", {}).get("table_from_camera")
     if not isinstance(table, dict):
-        raise PerceptionError(f"{p} has no [recognizer.table_from_camera] table (make one with `python -m orr.perception calibrate`)")
+        raise PerceptionError(
+            f"{p} has no [recognizer.table_from_camera] table (make one with `python -m orr.perception calibrate`)"
+        )
     try:
         t = [float(v) for v in table["translation_m"]]
         rpy = [float(v) for v in table["rotation_rpy_rad"]]

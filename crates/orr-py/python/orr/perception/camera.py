@@ -17,9 +17,13 @@ def parse_floats(name: str, text: str, count: Tuple[int, ...]) -> Tuple[float, .
     try:
         values = tuple(float(v) for v in text.split(","))
     except ValueError:
-        raise ValueError(f"{name} must be {' or '.join(map(str, count))} comma-separated numbers, got {text!r}") from None
+        raise ValueError(
+            f"{name} must be {' or '.join(map(str, count))} comma-separated numbers, got {text!r}"
+        ) from None
     if len(values) not in count:
-        raise ValueError(f"{name} must have {' or '.join(map(str, count))} comma-separated numbers, got {len(values)} in {text!r}")
+        raise ValueError(
+            f"{name} must have {' or '.join(map(str, count))} comma-separated numbers, got {len(values)} in {text!r}"
+        )
     if not all(math.isfinite(v) for v in values):
         raise ValueError(f"{name} must be finite, got {text!r}")
     return values

@@ -103,9 +103,7 @@ def _frames(args: argparse.Namespace) -> Iterator[Any]:
     return sources.image_frames(Path(args.images), fps=args.fps)
 
 
-def _setup_table(
-    args: argparse.Namespace, first_bgr: Any, camera: Intrinsics
-) -> Tuple[Transform, List[orr.Object]]:
+def _setup_table(args: argparse.Namespace, first_bgr: Any, camera: Intrinsics) -> Tuple[Transform, List[orr.Object]]:
     """``table_from_camera`` and the objects, from files or from the markers in the first frame."""
     cal: Optional[TableCalibration] = None
     if args.calibration:
@@ -114,9 +112,14 @@ def _setup_table(
         width_m, depth_m = _table_size(args.table)
         cal = calibrate_table(first_bgr, camera, marker_size_m=args.marker_size_m, width_m=width_m, depth_m=depth_m)
         table_from_camera = cal.table_from_camera
-        print(f"{PROG}: calibrated from the first frame, reprojection error {cal.reprojection_error_px:.3f} px", file=sys.stderr)
+        print(
+            f"{PROG}: calibrated from the first frame, reprojection error {cal.reprojection_error_px:.3f} px",
+            file=sys.stderr,
+        )
     else:
-        raise UsageError("give --calibration FILE (from `calibrate`) or --marker-size-m S --table WxD to calibrate from the first frame")
+        raise UsageError(
+            "give --calibration FILE (from `calibrate`) or --marker-size-m S --table WxD to calibrate from the first frame"
+        )
     if args.objects:
         objects = load_objects(args.objects)
     else:
@@ -147,7 +150,9 @@ def _run(args: argparse.Namespace) -> int:
     if args.max_frames is not None and args.max_frames < 1:
         raise UsageError(f"--max-frames must be >= 1, got {args.max_frames}")
     if args.preview and not os.environ.get("DISPLAY") and sys.platform.startswith("linux"):
-        raise UsageError("--preview needs a display ($DISPLAY is not set); use --annotate out.mp4 on a headless machine")
+        raise UsageError(
+            "--preview needs a display ($DISPLAY is not set); use --annotate out.mp4 on a headless machine"
+        )
     depth = DepthFolder(Path(args.depth)) if args.depth else None
     frames = _frames(args)
     first = next(frames, None)
@@ -158,7 +163,10 @@ def _run(args: argparse.Namespace) -> int:
         camera = _intrinsics(args.intrinsics, args.dist)
     else:
         camera = Intrinsics.guess(w, h)
-        print(f"{PROG}: no --intrinsics: assuming fx = fy = {w} px, centre ({w / 2:g}, {h / 2:g}) (about 53 deg across)", file=sys.stderr)
+        print(
+            f"{PROG}: no --intrinsics: assuming fx = fy = {w} px, centre ({w / 2:g}, {h / 2:g}) (about 53 deg across)",
+            file=sys.stderr,
+        )
     table_from_camera, objects = _setup_table(args, first.bgr, camera)
 
     if args.in_process:
@@ -188,7 +196,9 @@ def _run(args: argparse.Namespace) -> int:
                     break
                 d = depth.get(frame.index) if depth is not None else None
                 if depth is not None and d is None:
-                    raise PerceptionError(f"no depth image for frame {frame.index} ({len(depth)} in --depth {args.depth})")
+                    raise PerceptionError(
+                        f"no depth image for frame {frame.index} ({len(depth)} in --depth {args.depth})"
+                    )
                 people = front.process(frame.bgr, d)
                 n_frames += 1
                 n_people += bool(people)
@@ -221,13 +231,13 @@ def _run(args: argparse.Namespace) -> int:
 
 
 def _frame_period_ns(args: argparse.Namespace) -> int:
+    """The source's frame period, for the annotated video's frame rate."""
     if args.images is not None:
-        return round(1e9 / args.fps)
+        return round(1e9 / float(args.fps))
     if args.video is not None:
-        cap = cv2().VideoCapture(args.video)
-        fps = cap.get(cv2().CAP_PROP_FPS) or 10.0
-        cap.release()
-        return round(1e9 / fps)
+        from orr.perception.sources import video_fps
+
+        return round(1e9 / video_fps(Path(args.video)))
     return round(1e9 / 30)
 
 
@@ -252,7 +262,9 @@ def _bench(args: argparse.Namespace) -> int:
 
 
 def _parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog=f"python -m {PROG}", description="The perception front end of orr (docs/PERCEPTION.md).")
+    p = argparse.ArgumentParser(
+        prog=f"python -m {PROG}", description="The perception front end of orr (docs/PERCEPTION.md)."
+    )
     sub = p.add_subparsers(dest="command", required=True)
 
     c = sub.add_parser("calibrate", help="table_from_camera from four ArUco markers (DICT_4X4_50, ids 0-3)")
@@ -276,7 +288,9 @@ def _parser() -> argparse.ArgumentParser:
     r.add_argument("--marker-size-m", type=float, help="calibrate from the markers in the first frame (with --table)")
     r.add_argument("--table", metavar="WxD", help="table width x depth, metres, to calibrate from the first frame")
     r.add_argument("--objects", metavar="FILE", help="objects as [[objects]] id, x_m, y_m, radius_m, label (TOML)")
-    r.add_argument("--object-radius-m", type=float, default=0.04, help="radius of marker objects (ids >= 10), default 0.04")
+    r.add_argument(
+        "--object-radius-m", type=float, default=0.04, help="radius of marker objects (ids >= 10), default 0.04"
+    )
     r.add_argument("--pointing", choices=("elbow-wrist", "shoulder-wrist"), default="elbow-wrist")
     r.add_argument("--min-visibility", type=float, default=0.8, help="least visibility of an arm's landmarks (0..1)")
     r.add_argument("--max-people", type=int, default=1, help="faces to look for (Pose tracks one body), default 1")
@@ -304,8 +318,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     """The command line; returns the exit code."""
     args = _parser().parse_args(argv)
     try:
-        code: int = args.func(args)
-        return code
+        return int(args.func(args))
     except MarkersMissingError as e:
         print(f"{PROG}: error: {e}", file=sys.stderr)
         return 2

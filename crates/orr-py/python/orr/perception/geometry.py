@@ -140,7 +140,9 @@ def place_world_landmarks(
     image = np.asarray(image_px, dtype=np.float64)
     mask = np.asarray(usable, dtype=bool)
     if world.ndim != 2 or world.shape[1] != 3 or image.shape != (world.shape[0], 2) or mask.shape != (world.shape[0],):
-        raise ValueError(f"world (n, 3), image (n, 2) and usable (n,) must agree, got {world.shape}, {image.shape}, {mask.shape}")
+        raise ValueError(
+            f"world (n, 3), image (n, 2) and usable (n,) must agree, got {world.shape}, {image.shape}, {mask.shape}"
+        )
     mask &= np.all(np.isfinite(world), axis=1) & np.all(np.isfinite(image), axis=1)
     if int(mask.sum()) < 6:
         raise PerceptionError(f"too few visible body landmarks to place the pose ({int(mask.sum())}, need 6)")

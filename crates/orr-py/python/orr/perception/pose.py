@@ -42,7 +42,9 @@ class PoseEstimator:
     from frame to frame (video). Close it (``with``, or ``close()``) to free the graphs.
     """
 
-    def __init__(self, *, max_people: int = 1, static_images: bool = False, min_detection_confidence: float = 0.5) -> None:
+    def __init__(
+        self, *, max_people: int = 1, static_images: bool = False, min_detection_confidence: float = 0.5
+    ) -> None:
         if not 1 <= max_people <= 16:
             raise ValueError(f"max_people must be in 1..16, got {max_people}")
         mp = mediapipe()

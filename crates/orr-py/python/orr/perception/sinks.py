@@ -35,7 +35,7 @@ class DaemonSink:
         try:
             self._client = Client(prefix)
         except ImportError as e:
-            raise PerceptionError(f"orr.Client needs the iceoryx2 wheel ({e}): pip install \"orr[perception]\"") from None
+            raise PerceptionError(f'orr.Client needs the iceoryx2 wheel ({e}): pip install "orr[perception]"') from None
         try:
             self._client.wait_for_daemon(timeout=wait_secs)
         except TimeoutError as e:

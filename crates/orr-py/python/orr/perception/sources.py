@@ -12,7 +12,7 @@ import numpy.typing as npt
 
 from orr.perception._deps import PerceptionError, cv2
 
-__all__ = ["Frame", "DepthFolder", "IMAGE_SUFFIXES", "camera_frames", "image_frames", "video_frames"]
+__all__ = ["Frame", "DepthFolder", "IMAGE_SUFFIXES", "camera_frames", "image_frames", "video_fps", "video_frames"]
 
 IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff")
 
@@ -48,6 +48,15 @@ def camera_frames(index: int, *, width_px: int = 640, height_px: int = 480) -> I
         cap.release()
 
 
+def video_fps(path: Path) -> float:
+    """A video file's frame rate (``CAP_PROP_FPS``), 10 if the file has none."""
+    cap = cv2().VideoCapture(str(path))
+    try:
+        return float(cap.get(cv2().CAP_PROP_FPS) or 10.0)
+    finally:
+        cap.release()
+
+
 def video_frames(path: Path) -> Iterator[Frame]:
     """Frames of a video file, stamped with their video time (``CAP_PROP_FPS``, 10 if the file has none)."""
     if not path.is_file():
@@ -56,7 +65,7 @@ def video_frames(path: Path) -> Iterator[Frame]:
     cap = cv.VideoCapture(str(path))
     if not cap.isOpened():
         raise PerceptionError(f"cannot read video {path}: OpenCV could not open it (not a video, or no codec for it)")
-    fps = cap.get(cv.CAP_PROP_FPS) or 10.0
+    fps = float(cap.get(cv.CAP_PROP_FPS) or 10.0)
     try:
         n = 0
         while True:
