@@ -5,6 +5,7 @@ set -euo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$root/scripts/py-setup.sh"
+"$root/scripts/perception-setup.sh"  # the perception extra (MediaPipe, OpenCV) for tests/test_perception_*.py
 vpy="$root/.venv/bin/python"
 
 cd "$root/crates/orr-py"

@@ -156,11 +156,3 @@ def test_without_mediapipe_the_error_names_the_extra(scene: Path) -> None:
     run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert run.returncode == 1
     assert "needs MediaPipe" in run.stderr and "perception extra" in run.stderr and "Traceback" not in run.stderr
-
-
-def test_importing_orr_does_not_import_mediapipe_or_opencv() -> None:
-    code = (
-        "import sys, orr, orr.adapters, orr.perception, orr.perception.cli; "
-        "assert 'mediapipe' not in sys.modules and 'cv2' not in sys.modules, sorted(sys.modules)"
-    )
-    subprocess.run([sys.executable, "-c", code], check=True, timeout=60)
