@@ -200,3 +200,30 @@ def test_the_front_end_gives_the_same_arm_ray_from_monocular_pnp_and_from_depth(
     assert front_end.pointing_ray_camera(hidden) is None
     assert front_end.pointing_ray_camera(hidden, depth) is None
     front_end.pointing = "elbow-wrist"
+
+
+def _mean_error_deg(method: str, shoulder: npt.NDArray[np.float64], elbow: npt.NDArray[np.float64],
+                    wrist: npt.NDArray[np.float64], aim: npt.NDArray[np.float64], sigma_m: float) -> float:  # fmt: skip
+    """Mean angle between the ray from noisy keypoints (Gaussian, ``sigma_m`` per coordinate) and ``aim``."""
+    rng = np.random.default_rng(11)
+    errors = []
+    for _ in range(400):
+        k = np.full((17, 3), np.nan)
+        k[6], k[8], k[10] = (p + rng.normal(0.0, sigma_m, 3) for p in (shoulder, elbow, wrist))
+        errors.append(_angle_deg(geometry.pointing_ray(k, method=method, arm="right").direction, aim))
+    return float(np.mean(errors))
+
+
+def test_shoulder_wrist_halves_the_noise_of_a_straight_arm_and_elbow_wrist_follows_a_bent_one() -> None:
+    # The numbers docs/PERCEPTION.md quotes: 2 cm of keypoint noise, a 30 cm upper arm and a 27 cm forearm.
+    shoulder = np.array([0.0, 0.0, 2.0])
+    aim = np.array([0.3, 0.5, -0.8]) / np.linalg.norm([0.3, 0.5, -0.8])
+    elbow, wrist = shoulder + 0.30 * aim, shoulder + 0.57 * aim
+    straight = {m: _mean_error_deg(m, shoulder, elbow, wrist, aim, 0.02) for m in geometry.POINTING_METHODS}
+    assert straight["shoulder-wrist"] < 0.6 * straight["elbow-wrist"]
+    # A bent arm that aims with the forearm: the shoulder-wrist line is off by the bend, the forearm is not.
+    bent_elbow = shoulder + 0.30 * np.array([0.0, 0.0, -1.0])
+    bent_wrist = bent_elbow + 0.27 * aim
+    bent = {m: _mean_error_deg(m, shoulder, bent_elbow, bent_wrist, aim, 0.02) for m in geometry.POINTING_METHODS}
+    assert bent["elbow-wrist"] < bent["shoulder-wrist"] - 5.0
+    print(f"straight arm {straight}, bent arm {bent}")
