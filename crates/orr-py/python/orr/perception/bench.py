@@ -50,8 +50,10 @@ def run_bench(*, frames: int = 50, image: Optional[Path] = None) -> str:
     bgr = cv2().resize(bgr, (WIDTH_PX, HEIGHT_PX))
     camera = Intrinsics.guess(WIDTH_PX, HEIGHT_PX)
     table_from_camera = Transform.from_rpy(0.0, 0.0, 0.0, (1.0, 0.5, -0.2))
+    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
     lines = [
-        f"front end at {WIDTH_PX}x{HEIGHT_PX}, {frames} frames after one warm-up frame, one thread of MediaPipe each:"
+        f"front end at {WIDTH_PX}x{HEIGHT_PX}, {frames} frames after one warm-up frame, "
+        f"{os.cpu_count()} CPUs, 1-minute load {load:.1f} before the run:"
     ]
     for mode, static in (("video (tracking)", False), ("still images (detect every frame)", True)):
         with FrontEnd(camera, table_from_camera, static_images=static) as front:
