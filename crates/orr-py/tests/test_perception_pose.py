@@ -69,3 +69,20 @@ def test_the_astronauts_head_ray_points_roughly_at_the_camera() -> None:
     assert person.pointing is None and person.pointing_hit is None
     assert person.gaze_hit is not None
     assert person.gaze_hit == pytest.approx((1.0, 0.5), abs=0.25)
+
+
+def test_two_people_one_body_two_faces() -> None:
+    # Two astronauts side by side (cropped to 320 px wide each: FaceMesh's short-range face detector misses faces
+    # that fill too little of the frame): Pose tracks one body (person 0, with its own face); the other face is
+    # person 1.
+    bgr = np.ascontiguousarray(np.concatenate([astronaut_bgr()[:, 96:416]] * 2, axis=1))
+    with PoseEstimator(max_people=2, static_images=True) as est:
+        people = est.detect(bgr)
+    assert [p.person_id for p in people] == [0, 1]
+    body, other = people
+    assert body.pose_px is not None and body.face_px is not None
+    assert other.pose_px is None and other.face_px is not None
+    assert np.linalg.norm(body.pose_px[0] - body.face_px[0]) < 15.0
+    assert abs(other.face_px[0, 0] - body.face_px[0, 0]) == pytest.approx(320.0, abs=10.0)
+    with PoseEstimator(max_people=1, static_images=True) as est:
+        assert len(est.detect(bgr)) == 1

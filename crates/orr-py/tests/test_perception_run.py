@@ -4,6 +4,7 @@ cues to the real orr-daemon (or an in-process recogniser), a referent out; and i
 from __future__ import annotations
 
 import os
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -156,3 +157,47 @@ def test_without_mediapipe_the_error_names_the_extra(scene: Path) -> None:
     run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert run.returncode == 1
     assert "needs MediaPipe" in run.stderr and "perception extra" in run.stderr and "Traceback" not in run.stderr
+
+
+def test_run_calibrates_from_the_first_frame_and_takes_the_objects_from_its_markers(tmp_path: Path) -> None:
+    import _scenes as scenes
+
+    # The astronaut pasted below a rendered table with markers 0-3 and object markers 10 and 11.
+    truth = scenes.look_at((1.0, -0.9, 1.3), (1.0, 0.45, 0.0))
+    frame = scenes.render(truth, markers={10: (0.45, 0.75), 11: (1.55, 0.75)})
+    frame[400:720, 480:800] = cv2.resize(cv2.cvtColor(skimage_data.astronaut(), cv2.COLOR_RGB2BGR), (320, 320))
+    (tmp_path / "frames").mkdir()
+    for i in range(3):
+        cv2.imwrite(str(tmp_path / "frames" / f"{i:03d}.png"), frame)
+    c = scenes.CAMERA
+    run = _run(
+        "--images", str(tmp_path / "frames"), "--intrinsics", f"{c.fx},{c.fy},{c.cx},{c.cy}",
+        "--marker-size-m", str(scenes.MARKER_M), "--table", "2.0x1.0", "--object-radius-m", "0.05",
+        "--in-process", "--annotate", str(tmp_path / "out.avi"),
+    )  # fmt: skip
+    assert run.returncode == 0, run.stderr[-3000:]
+    assert "calibrated from the first frame" in run.stderr
+    line = next(ln for ln in run.stderr.splitlines() if " objects: " in ln)
+    placed = {int(m[0]): (float(m[1]), float(m[2])) for m in re.findall(r"(\d+) at \(([\d.]+), ([\d.]+)\) m", line)}
+    assert sorted(placed) == [10, 11]
+    assert placed[10] == pytest.approx((0.45, 0.75), abs=0.01) and placed[11] == pytest.approx((1.55, 0.75), abs=0.01)
+    assert "a person in 3" in run.stderr
+    assert (tmp_path / "out.avi").stat().st_size > 0
+
+
+def test_depth_images_place_the_head_and_the_referent_comes_out(scene: Path, tmp_path: Path) -> None:
+    bgr = cv2.cvtColor(skimage_data.astronaut(), cv2.COLOR_RGB2BGR)
+    (tmp_path / "rgb").mkdir()
+    (tmp_path / "depth").mkdir()
+    for i in range(20):
+        cv2.imwrite(str(tmp_path / "rgb" / f"{i:03d}.png"), bgr)
+        cv2.imwrite(str(tmp_path / "depth" / f"{i:03d}.png"), np.full(bgr.shape[:2], 800, np.uint16))  # 0.8 m, in mm
+    args = ["--images", str(tmp_path / "rgb"), "--calibration", str(scene / "table.toml")]
+    args += ["--objects", str(scene / "objects.toml"), "--in-process"]
+    run = _run(*args, "--depth", str(tmp_path / "depth"))
+    assert run.returncode == 0, run.stderr[-3000:]
+    assert "person 0: recognized 2" in run.stdout and "gaze hits 20" in run.stderr
+    # Too few depth images for the frames is an error naming the frame.
+    (tmp_path / "depth" / "019.png").unlink()
+    short = _run(*args, "--depth", str(tmp_path / "depth"))
+    assert short.returncode == 1 and "no depth image for frame 19" in short.stderr and "Traceback" not in short.stderr

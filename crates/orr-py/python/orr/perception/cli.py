@@ -168,6 +168,8 @@ def _run(args: argparse.Namespace) -> int:
             file=sys.stderr,
         )
     table_from_camera, objects = _setup_table(args, first.bgr, camera)
+    placed = ", ".join(f"{o.id} at ({o.x:.3f}, {o.y:.3f}) m" for o in objects)
+    print(f"{PROG}: {len(objects)} objects: {placed}", file=sys.stderr)
 
     if args.in_process:
         config = orr.RecognizerConfig.from_toml(args.config) if args.config else None
