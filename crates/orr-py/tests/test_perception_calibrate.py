@@ -158,7 +158,7 @@ def test_objects_come_from_markers_with_ids_of_10_and_above() -> None:
     objects = objects_from_markers(cal.markers, scenes.CAMERA, cal.table_from_camera, radius_m=0.05)
     assert [o.id for o in objects] == [10, 17]
     for o in objects:
-        assert (o.x, o.y) == pytest.approx(placed[o.id], abs=0.01)
+        assert (o.x, o.y) == pytest.approx(placed[o.id], abs=0.005)
         assert o.radius == pytest.approx(0.05)
     with pytest.raises(ValueError, match="object radius"):
         objects_from_markers(cal.markers, scenes.CAMERA, cal.table_from_camera, radius_m=0.0)

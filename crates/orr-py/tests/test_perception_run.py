@@ -201,3 +201,8 @@ def test_depth_images_place_the_head_and_the_referent_comes_out(scene: Path, tmp
     (tmp_path / "depth" / "019.png").unlink()
     short = _run(*args, "--depth", str(tmp_path / "depth"))
     assert short.returncode == 1 and "no depth image for frame 19" in short.stderr and "Traceback" not in short.stderr
+
+
+def test_config_without_in_process_is_a_usage_error(scene: Path) -> None:
+    run = _run(*_common(scene), "--config", str(scene / "table.toml"))
+    assert run.returncode == 2 and "--config sets the in-process recogniser" in run.stderr

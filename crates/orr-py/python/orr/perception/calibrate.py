@@ -168,15 +168,26 @@ def calibrate_table(
     return TableCalibration(camera_from_table.inverse(), error, markers)
 
 
+def _centre_px(corners: npt.NDArray[np.float64]) -> Tuple[float, float]:
+    """The image of a square's centre: where its diagonals cross (the mean of the corners is not, in perspective)."""
+    h = np.column_stack([corners, np.ones(4)])
+    c = np.cross(np.cross(h[0], h[2]), np.cross(h[1], h[3]))
+    if abs(c[2]) < 1e-12:
+        m = corners.mean(axis=0)
+        return float(m[0]), float(m[1])
+    return float(c[0] / c[2]), float(c[1] / c[2])
+
+
 def objects_from_markers(
     markers: Markers, camera: Intrinsics, table_from_camera: Transform, *, radius_m: float
 ) -> List[orr.Object]:
     """An ``orr.Object`` per marker with id >= 10 (marker id = object id), where the line of sight through
-    the marker's centre meets the table; markers whose line of sight misses the table are left out."""
+    the marker's centre (where its diagonals cross in the image) meets the table; markers whose line of sight misses the table are left out.
+    """
     _check_size("object radius", radius_m)
     objects = []
     for marker_id in sorted(i for i in markers if i >= FIRST_OBJECT_ID):
-        u, v = markers[marker_id].mean(axis=0)
+        u, v = _centre_px(markers[marker_id])
         sight = Ray.new((0.0, 0.0, 0.0), camera.ray_direction(float(u), float(v))).transformed(table_from_camera)
         hit = sight.hit_table()
         if hit is not None:

@@ -147,6 +147,8 @@ def _run(args: argparse.Namespace) -> int:
     from orr.perception.sinks import DaemonSink, RecognizerSink, wall_clock_pacer
     from orr.perception.sources import DepthFolder
 
+    if args.config and not args.in_process:
+        raise UsageError("--config sets the in-process recogniser: use it with --in-process (the daemon has its own)")
     if args.max_frames is not None and args.max_frames < 1:
         raise UsageError(f"--max-frames must be >= 1, got {args.max_frames}")
     if args.preview and not os.environ.get("DISPLAY") and sys.platform.startswith("linux"):
