@@ -183,7 +183,7 @@ def _run(args: argparse.Namespace) -> int:
     video = VideoSink(Path(args.annotate), 1e9 / max(1, _frame_period_ns(args))) if args.annotate else None
     referents: Dict[int, Tuple[str, Optional[int]]] = {}
     n_frames = n_people = n_pointing = n_gaze = 0
-    start = time.monotonic()
+    start = time.monotonic()  # reset once MediaPipe has started
     try:
         sink.set_objects(objects)
         with FrontEnd(
@@ -195,6 +195,7 @@ def _run(args: argparse.Namespace) -> int:
             static_images=args.images is not None,
             depth_scale=args.depth_scale,
         ) as front:
+            start = time.monotonic()
             for frame in _chain(first, frames):
                 if args.max_frames is not None and n_frames >= args.max_frames:
                     break
