@@ -227,3 +227,29 @@ def test_shoulder_wrist_halves_the_noise_of_a_straight_arm_and_elbow_wrist_follo
     bent = {m: _mean_error_deg(m, shoulder, bent_elbow, bent_wrist, aim, 0.02) for m in geometry.POINTING_METHODS}
     assert bent["elbow-wrist"] < bent["shoulder-wrist"] - 5.0
     print(f"straight arm {straight}, bent arm {bent}")
+
+
+def _head_error_deg(distance_m: float, sigma_px: float) -> float:
+    """Mean gaze direction error of the six-point PnP over 300 random heads with pixel noise on the landmarks."""
+    rng = np.random.default_rng(5)
+    errors = []
+    for _ in range(300):
+        yaw, pitch = rng.uniform(-30.0, 30.0), rng.uniform(-20.0, 20.0)
+        rotation = _rx(math.radians(-pitch)) @ _ry(math.radians(yaw))
+        face = geometry.FACE_MODEL_M @ rotation.T + np.array([0.05, -0.02, distance_m])
+        ray = geometry.gaze_ray(_project(face) + rng.normal(0.0, sigma_px, (6, 2)), CAMERA)
+        errors.append(
+            _angle_deg(ray.direction, adapters.gaze_ray_from_head_pose((0.0, 0.0, 0.0), yaw, pitch).direction)
+        )
+    return float(np.mean(errors))
+
+
+def test_head_pose_noise_grows_with_distance_and_landmark_noise() -> None:
+    # The table in docs/PERCEPTION.md (printed with -s).
+    table = {(d, s): _head_error_deg(d, s) for d in (0.6, 1.2) for s in (1.0, 2.0)}
+    print({k: round(v, 1) for k, v in table.items()})
+    assert table[(0.6, 1.0)] < 3.0
+    for s in (1.0, 2.0):
+        assert 1.5 < table[(1.2, s)] / table[(0.6, s)] < 2.7
+    for d in (0.6, 1.2):
+        assert 1.5 < table[(d, 2.0)] / table[(d, 1.0)] < 2.7
