@@ -26,6 +26,7 @@ tools=(
     "iceoryx2==0.10.0"
     "mcap>=1.1"
     "furhat-remote-api==1.0.2"
+    "websockets>=12"
 )
 stamp="$venv/.orr-tools"
 if [ "$(cat "$stamp" 2>/dev/null || true)" != "${tools[*]}" ]; then

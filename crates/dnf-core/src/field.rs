@@ -205,4 +205,18 @@ impl Field {
     pub fn margin(&self) -> Option<f32> {
         readout::margin(&self.grid, &self.u)
     }
+
+    /// Replaces the parameters while the field runs (live tuning): the state stays as it is and relaxes under
+    /// the new dynamics from the next step; `f(u)` is recomputed for the new `beta` and `theta`. The noise
+    /// generator is not reseeded: a new `noise_seed` takes effect at the next [`Field::reset`]. The grid, the
+    /// kernel and the border are the plan's and cannot change here (build a new field for those).
+    ///
+    /// # Errors
+    /// [`DnfError::InvalidParameter`] naming the first parameter that breaks its rule; nothing changes then.
+    pub fn set_params(&mut self, params: FieldParams) -> Result<(), DnfError> {
+        params.validate()?;
+        self.params = params;
+        self.refresh_output();
+        Ok(())
+    }
 }

@@ -337,4 +337,53 @@ impl RecognizerConfig {
     pub fn modality_index(&self, name: &str) -> Option<usize> {
         self.modalities.iter().position(|m| m.name == name)
     }
+
+    /// Whether a running recogniser can move from this config to `new` without rebuilding its fields
+    /// ([`crate::Recognizer::reconfigure`]): `new` must pass [`RecognizerConfig::validate`] and keep every value
+    /// that shapes the fields, their plans or the wire limits: `dt_secs`, `max_persons`, `table`, `kernel`,
+    /// `kernel_cutoff`, `border`, `engine`, `field.noise_seed`, and the number and names of the modalities.
+    ///
+    /// # Errors
+    /// [`ConfigError::Invalid`] naming the key: the rule it breaks, or that it needs a restart.
+    pub fn check_reconfigure(&self, new: &RecognizerConfig) -> Result<(), ConfigError> {
+        new.validate()?;
+        let fixed = |key: &str, why: &str| ConfigError::Invalid {
+            key: format!("recognizer.{key}"),
+            reason: format!("cannot change while the recogniser runs ({why}); restart the daemon with the new value"),
+        };
+        let fields = "it shapes the fields and their convolution plans";
+        if new.dt_secs != self.dt_secs {
+            return Err(fixed("dt_secs", "it must equal 1 / daemon.rate_hz, the tick rate"));
+        }
+        if new.max_persons != self.max_persons {
+            return Err(fixed("max_persons", "it bounds the fields' memory and the wire limits"));
+        }
+        if new.table != self.table {
+            return Err(fixed("table", fields));
+        }
+        if new.kernel != self.kernel {
+            return Err(fixed("kernel", fields));
+        }
+        if new.kernel_cutoff != self.kernel_cutoff {
+            return Err(fixed("kernel_cutoff", fields));
+        }
+        if new.border != self.border {
+            return Err(fixed("border", fields));
+        }
+        if new.engine != self.engine {
+            return Err(fixed("engine", fields));
+        }
+        if new.field.noise_seed != self.field.noise_seed {
+            return Err(fixed("field.noise_seed", "it seeds the noise when a field starts"));
+        }
+        if new.modalities.len() != self.modalities.len() {
+            return Err(fixed("modalities", "peers address modalities by index"));
+        }
+        for (i, (a, b)) in self.modalities.iter().zip(&new.modalities).enumerate() {
+            if a.name != b.name {
+                return Err(fixed(&format!("modalities[{i}].name"), "peers address modalities by index"));
+            }
+        }
+        Ok(())
+    }
 }

@@ -632,6 +632,34 @@ impl Recognizer {
             self.persons.remove(&id);
         }
     }
+
+    /// Moves to a new config between two ticks, without rebuilding the fields: every person's field keeps its
+    /// state and takes the new dynamics (`recognizer.field.*`) from the next tick; the object map and the
+    /// objects' association regions are rebuilt for the new `objects.*` and `recognition.association_radius_m`;
+    /// cues taken in from now on use the new modality variances and weights (a cue already active keeps the
+    /// ones it came with until it is replaced, within `cue_timeout_secs`).
+    ///
+    /// # Errors
+    /// [`ConfigError::Invalid`] from [`RecognizerConfig::check_reconfigure`]: a broken rule, or a value that
+    /// needs a rebuild. Nothing changes then.
+    pub fn reconfigure(&mut self, config: RecognizerConfig) -> Result<(), ConfigError> {
+        self.config.check_reconfigure(&config)?;
+        let invalid =
+            |e: dnf_core::DnfError| ConfigError::Invalid { key: "recognizer.field".into(), reason: e.to_string() };
+        let mut blank = self.blank.clone();
+        blank.set_params(config.field).map_err(invalid)?;
+        self.blank = blank;
+        for p in self.persons.values_mut() {
+            // Cannot fail: the same parameters were just accepted for the blank field.
+            p.field.set_params(config.field).map_err(invalid)?;
+        }
+        self.table_from_camera = config.table_from_camera.isometry();
+        self.config = config;
+        let objects: Vec<Object> = self.objects.values().map(|p| p.object.clone()).collect();
+        self.objects = objects.into_iter().map(|o| (o.id, self.place(o))).collect();
+        self.refresh_object_map();
+        Ok(())
+    }
 }
 
 fn nearest(objects: &BTreeMap<u32, Placed>, (x, y): (f64, f64), radius_m: f64) -> Option<u32> {

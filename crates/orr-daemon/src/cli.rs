@@ -49,6 +49,11 @@ pub struct RunArgs {
     /// Record inputs, ticks, referents, field and scene to this MCAP file (overrides daemon.record).
     #[arg(long, value_name = "FILE.mcap")]
     pub record: Option<PathBuf>,
+    /// Serve the live view and the recogniser's parameters to the Foxglove app on ADDR (IP:PORT; port 0 picks
+    /// a free one, the log says which). Without ADDR: 127.0.0.1:8765, loopback only. Anyone who can reach the
+    /// port can change the parameters.
+    #[arg(long, value_name = "ADDR", num_args = 0..=1, default_missing_value = crate::live::DEFAULT_ADDR)]
+    pub foxglove: Option<std::net::SocketAddr>,
 }
 
 /// `demo`.

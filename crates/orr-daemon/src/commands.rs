@@ -67,20 +67,23 @@ pub fn dispatch(command: Command) -> Result<(), Failure> {
     }
 }
 
-/// The `run` subcommand: the config (file or preset) with the command line's overrides, then the service.
+/// The `run` subcommand: the config (file or preset) with the command line's overrides, then the service
+/// (SIGHUP reads the same file again, with the same overrides).
 fn run(args: &RunArgs) -> Result<(), Failure> {
+    let reload = crate::reconfigure::Reload {
+        path: args.config.clone().unwrap_or_default(),
+        service_prefix: args.service_prefix.clone(),
+        record: args.record.clone(),
+    };
     let mut config = match &args.config {
         Some(path) => Config::from_file(path)?,
         None => Config::default(),
     };
-    if let Some(prefix) = &args.service_prefix {
-        config.daemon.service_prefix = prefix.clone();
-    }
-    if let Some(record) = &args.record {
-        config.daemon.record = Some(record.clone());
-    }
+    reload.apply_overrides(&mut config);
     config.validate()?;
-    Ok(crate::service::run(&config)?)
+    let options =
+        crate::service::RunOptions { foxglove: args.foxglove, reload: args.config.is_some().then_some(reload) };
+    Ok(crate::service::run(&config, &options)?)
 }
 
 /// The `recover` subcommand: prints what was saved.

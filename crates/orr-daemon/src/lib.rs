@@ -37,8 +37,10 @@ pub mod demo;
 pub mod foxglove;
 #[doc(hidden)]
 pub mod fuzzing;
+pub mod live;
 pub mod pipeline;
 pub mod ratelimit;
+pub mod reconfigure;
 pub mod record;
 pub mod replay;
 pub mod service;

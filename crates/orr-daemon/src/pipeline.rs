@@ -278,6 +278,15 @@ impl Pipeline {
     pub fn tick_count(&self) -> u64 {
         self.tick
     }
+
+    /// Moves the recogniser to a new `[recognizer]` table between two ticks, keeping the fields' state (see
+    /// [`Recognizer::reconfigure`]); the service and `replay` both come here, at the same place in the inputs.
+    ///
+    /// # Errors
+    /// The recogniser's refusal: a broken rule or a value that needs a rebuild; nothing changes then.
+    pub fn reconfigure(&mut self, config: &orr_core::RecognizerConfig) -> Result<(), orr_core::ConfigError> {
+        self.recognizer.reconfigure(config.clone())
+    }
 }
 
 /// The wire form of a referent; `tick` is the daemon's counter.

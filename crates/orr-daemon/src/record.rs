@@ -32,14 +32,17 @@ pub const TOPIC_STATUS: &str = "/orr/status";
 pub const TOPIC_FIELD: &str = "/orr/field";
 /// Topic of the scene (`foxglove.SceneUpdate`).
 pub const TOPIC_SCENE: &str = "/orr/scene";
+/// Topic of the config changes applied while running (Foxglove parameters, SIGHUP).
+pub const TOPIC_CONFIG: &str = "/orr/config";
 /// Name of the metadata record that holds the config.
 pub const METADATA_NAME: &str = "orr-daemon";
 
 const CUE_SCHEMA: &str = r#"{"title": "orr.CueRecord", "type": "object", "description": "A cue as received: raw is the base64 of the orr::Cue.v1 bytes", "properties": {"seq": {"type": "integer"}, "recv_ns": {"type": "integer"}, "raw": {"type": "string", "contentEncoding": "base64"}, "accepted": {"type": "boolean"}, "reason": {"type": ["string", "null"]}, "detail": {"type": ["string", "null"]}, "cue": {"type": "object"}}}"#;
 const OBJECTS_SCHEMA: &str = r#"{"title": "orr.ObjectListRecord", "type": "object", "description": "An object list as received: raw is the base64 of the orr::ObjectList.v1 bytes", "properties": {"seq": {"type": "integer"}, "recv_ns": {"type": "integer"}, "raw": {"type": "string", "contentEncoding": "base64"}, "accepted": {"type": "boolean"}, "reason": {"type": ["string", "null"]}, "detail": {"type": ["string", "null"]}, "list": {"type": "object"}}}"#;
 const TICK_SCHEMA: &str = r#"{"title": "orr.Tick", "type": "object", "description": "A recogniser tick: it ran at now_ns after the first `inputs` inputs (by seq)", "properties": {"tick": {"type": "integer"}, "now_ns": {"type": "integer"}, "inputs": {"type": "integer"}}}"#;
-const REFERENT_SCHEMA: &str = r#"{"title": "orr.Referent", "type": "object", "description": "orr::Referent.v1 as JSON; raw is the base64 of its bytes", "properties": {"raw": {"type": "string", "contentEncoding": "base64"}, "tick": {"type": "integer"}, "stamp_ns": {"type": "integer"}, "person_id": {"type": "integer"}, "state": {"type": "string"}, "object_id": {"type": ["integer", "null"]}, "label": {"type": ["string", "null"]}, "candidate_id": {"type": ["integer", "null"]}, "streak": {"type": "integer"}, "confidence": {"type": "number"}, "ambiguity": {"type": "number"}, "runner_up_id": {"type": ["integer", "null"]}, "peak_x_m": {"type": "number"}, "peak_y_m": {"type": "number"}, "peak_u": {"type": "number"}}}"#;
-const STATUS_SCHEMA: &str =
+pub(crate) const REFERENT_SCHEMA: &str = r#"{"title": "orr.Referent", "type": "object", "description": "orr::Referent.v1 as JSON; raw is the base64 of its bytes", "properties": {"raw": {"type": "string", "contentEncoding": "base64"}, "tick": {"type": "integer"}, "stamp_ns": {"type": "integer"}, "person_id": {"type": "integer"}, "state": {"type": "string"}, "object_id": {"type": ["integer", "null"]}, "label": {"type": ["string", "null"]}, "candidate_id": {"type": ["integer", "null"]}, "streak": {"type": "integer"}, "confidence": {"type": "number"}, "ambiguity": {"type": "number"}, "runner_up_id": {"type": ["integer", "null"]}, "peak_x_m": {"type": "number"}, "peak_y_m": {"type": "number"}, "peak_u": {"type": "number"}}}"#;
+const CONFIG_SCHEMA: &str = r#"{"title": "orr.ConfigChange", "type": "object", "description": "A config change applied between two ticks, after the first `seq` inputs: config is the whole new config as TOML", "properties": {"seq": {"type": "integer"}, "source": {"type": "string"}, "changed": {"type": "array", "items": {"type": "string"}}, "config": {"type": "string"}}}"#;
+pub(crate) const STATUS_SCHEMA: &str =
     r#"{"title": "orr.Status", "type": "object", "description": "orr::Status.v1 counters as JSON"}"#;
 
 /// Opens and rotates recording files and writes the records.
@@ -165,7 +168,7 @@ impl Recorder {
         metadata.insert("first_seq".to_owned(), self.seq.to_string());
         writer.write_metadata(&mcap::records::Metadata { name: METADATA_NAME.to_owned(), metadata })?;
         let mut channels = BTreeMap::new();
-        let specs: [(&'static str, &str, &str); 7] = [
+        let specs: [(&'static str, &str, &str); 8] = [
             (TOPIC_OBJECTS, "orr.ObjectListRecord", OBJECTS_SCHEMA),
             (TOPIC_CUES, "orr.CueRecord", CUE_SCHEMA),
             (TOPIC_TICKS, "orr.Tick", TICK_SCHEMA),
@@ -173,6 +176,7 @@ impl Recorder {
             (TOPIC_STATUS, "orr.Status", STATUS_SCHEMA),
             (TOPIC_FIELD, foxglove::GRID_SCHEMA_NAME, foxglove::GRID_SCHEMA),
             (TOPIC_SCENE, foxglove::SCENE_SCHEMA_NAME, foxglove::SCENE_SCHEMA),
+            (TOPIC_CONFIG, "orr.ConfigChange", CONFIG_SCHEMA),
         ];
         for (topic, name, schema) in specs {
             let schema_id = writer.add_schema(name, "jsonschema", schema.as_bytes())?;
@@ -235,6 +239,23 @@ impl Recorder {
             self.write(TOPIC_REFERENTS, now_ns, &referent_json(r, label.as_deref()))?;
         }
         Ok(())
+    }
+
+    /// Records a config change applied at `now_ns`, after the inputs recorded so far: `config` in full, the keys
+    /// that changed and where the change came from.
+    ///
+    /// # Errors
+    /// A write error.
+    pub fn config_change(
+        &mut self,
+        now_ns: i64,
+        config: &Config,
+        changed: &[String],
+        source: &str,
+    ) -> anyhow::Result<()> {
+        let value = json!({"seq": self.seq, "source": source, "changed": changed, "config": config.to_toml_string()});
+        self.seq += 1;
+        self.write(TOPIC_CONFIG, now_ns, &value)
     }
 
     /// Records the status counters.

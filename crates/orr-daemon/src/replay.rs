@@ -15,7 +15,7 @@ use serde_json::Value;
 
 use crate::config::Config;
 use crate::pipeline::{Pipeline, Rejection, WireBytes, bytes_of, from_bytes};
-use crate::record::{METADATA_NAME, TOPIC_CUES, TOPIC_OBJECTS, TOPIC_REFERENTS, TOPIC_TICKS};
+use crate::record::{METADATA_NAME, TOPIC_CONFIG, TOPIC_CUES, TOPIC_OBJECTS, TOPIC_REFERENTS, TOPIC_TICKS};
 
 /// What a replay found.
 #[derive(Debug, Default, Clone, PartialEq)]
@@ -28,6 +28,8 @@ pub struct ReplayReport {
     pub ticks: u64,
     /// Referents compared.
     pub referents: u64,
+    /// Config changes applied (Foxglove parameters, SIGHUP reloads), where the recording applied them.
+    pub config_changes: u64,
     /// Referents or input outcomes that differ, ticks whose input count differs, referents missing on a side.
     pub mismatches: u64,
     /// The first few mismatches, described.
@@ -138,7 +140,7 @@ fn replay_file(
             }
         };
         let topic = message.channel.topic.as_str();
-        if ![TOPIC_CUES, TOPIC_OBJECTS, TOPIC_TICKS, TOPIC_REFERENTS].contains(&topic) {
+        if ![TOPIC_CUES, TOPIC_OBJECTS, TOPIC_TICKS, TOPIC_REFERENTS, TOPIC_CONFIG].contains(&topic) {
             continue;
         }
         let v: Value =
@@ -159,6 +161,14 @@ fn replay_file(
                         v["reason"].as_str().unwrap_or("accepted"),
                         outcome.err().map(|r| r.reason.name())
                     ));
+                }
+            }
+            TOPIC_CONFIG => {
+                let text = v["config"].as_str().context("a config change has no config")?;
+                let config = Config::from_toml_str(text).context("a recorded config change does not parse")?;
+                report.config_changes += 1;
+                if let Err(e) = p.reconfigure(&config.recognizer) {
+                    report.mismatch(format!("config change {}: recorded as applied, refused now: {e}", v["seq"]));
                 }
             }
             TOPIC_TICKS => {
@@ -212,10 +222,11 @@ pub fn command(files: &[PathBuf]) -> anyhow::Result<bool> {
     let report = replay(files)?;
     let names: Vec<String> = files.iter().map(|p| p.display().to_string()).collect();
     println!(
-        "replayed {}: {} inputs, {} ticks, {} referents compared",
+        "replayed {}: {} inputs, {} ticks, {} config changes, {} referents compared",
         names.join(", "),
         report.inputs,
         report.ticks,
+        report.config_changes,
         report.referents
     );
     if !report.complete {

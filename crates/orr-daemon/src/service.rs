@@ -1,6 +1,9 @@
 //! The service: iceoryx2 ports around the [`Pipeline`], a WaitSet that sleeps until there is input or a
 //! tick is due, the status and summary, the recording, and a clean stop on SIGTERM or SIGINT.
 
+use std::net::SocketAddr;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 use anyhow::Context as _;
@@ -14,8 +17,10 @@ use orr_msgs::{
 use crate::clock::realtime_ns;
 use crate::config::{Config, TickMode};
 use crate::foxglove::{self, GridGeometry, SceneObject};
+use crate::live::{Frame, LiveServer};
 use crate::pipeline::{CueView, Pipeline};
 use crate::ratelimit::RejectLog;
+use crate::reconfigure::{Change, Changes, Reload};
 use crate::record::Recorder;
 
 /// How often one reason may be logged.
@@ -57,11 +62,22 @@ pub fn cleanup_dead_nodes() -> u32 {
     cleaned
 }
 
-/// Runs the service until SIGTERM or SIGINT, recording to the config's `record` path if it has one.
+/// What `run` adds to the config: the live server and what SIGHUP re-reads.
+#[derive(Debug, Clone, Default)]
+pub struct RunOptions {
+    /// Serve the live view and parameters to Foxglove on this address.
+    pub foxglove: Option<SocketAddr>,
+    /// What SIGHUP re-reads (none: SIGHUP only logs that there is no file to re-read).
+    pub reload: Option<Reload>,
+}
+
+/// Runs the service until SIGTERM or SIGINT, recording to the config's `record` path if it has one, serving
+/// Foxglove if asked, and re-reading the config file on SIGHUP.
 ///
 /// # Errors
-/// When the services cannot be opened or the WaitSet fails; bad input never is an error.
-pub fn run(config: &Config) -> anyhow::Result<()> {
+/// When the services cannot be opened, the live server cannot listen or the WaitSet fails; bad input never is
+/// an error.
+pub fn run(config: &Config, options: &RunOptions) -> anyhow::Result<()> {
     let services = Services::new(&config.daemon.service_prefix)?;
     cleanup_dead_nodes();
     let node = NodeBuilder::new()
@@ -140,6 +156,19 @@ pub fn run(config: &Config) -> anyhow::Result<()> {
         Some(path) => Some(Recorder::create(path, config)?),
         None => None,
     };
+    // Config changes (Foxglove parameters, SIGHUP) are checked where they arrive and applied between ticks.
+    let (changes, change_queue) = Changes::new(config);
+    let hangup = Arc::new(AtomicBool::new(false));
+    signal_hook::flag::register(signal_hook::consts::SIGHUP, Arc::clone(&hangup))
+        .context("installing the SIGHUP handler")?;
+    let live = match options.foxglove {
+        Some(addr) => {
+            let server = LiveServer::start(addr, changes.clone())?;
+            tracing::info!(addr = %server.addr(), "Foxglove live server listening on ws://{}", server.addr());
+            Some(server)
+        }
+        None => None,
+    };
 
     let waitset = WaitSetBuilder::new().create::<ipc::Service>().context("creating the WaitSet")?;
     let _cue_guard = waitset.attach_notification(&cue_listener).context("attaching the cue listener")?;
@@ -201,6 +230,11 @@ pub fn run(config: &Config) -> anyhow::Result<()> {
                 waitset.wait_and_process_once_with_timeout(|_| CallbackProgression::Continue, timeout)
             }
         };
+        // SIGHUP interrupts the wait: re-read the config file (the change is queued like a parameter set).
+        let hung_up = hangup.swap(false, Ordering::Relaxed);
+        if hung_up {
+            reload(&changes, options.reload.as_ref());
+        }
         // Drain every listener on every wake-up: an undrained one wakes the WaitSet again at once.
         for listener in [&cue_listener, &object_listener] {
             if let Err(e) = listener.try_wait(|_| {}) {
@@ -248,6 +282,11 @@ pub fn run(config: &Config) -> anyhow::Result<()> {
             }
         }
 
+        // Between two ticks: the config changes accepted since the last turn, in the order they were accepted.
+        for mut change in change_queue.drain() {
+            apply(&mut pipeline, &mut recorder, live.as_ref(), &mut change);
+        }
+
         if event_mode {
             let since = Instant::now().saturating_duration_since(last_tick.unwrap_or(started));
             tick_due = (cue_pending && since >= min_interval) || since >= period;
@@ -271,12 +310,15 @@ pub fn run(config: &Config) -> anyhow::Result<()> {
                     }
                 }
             }
-            if recorder.is_some() {
+            if recorder.is_some() || live.is_some() {
                 let labelled: Vec<(Referent, Option<String>)> = refs
                     .iter()
                     .map(|r| (*r, r.object().and_then(|id| pipeline.label(id)).map(str::to_owned)))
                     .collect();
                 record(&mut recorder, |rec| rec.tick(tick, now_ns, &labelled));
+                if let Some(live) = &live {
+                    live.publish(Frame::Referents(labelled));
+                }
             }
             let field_due = if event_mode {
                 field_period_ns.is_some_and(|p| {
@@ -304,9 +346,14 @@ pub fn run(config: &Config) -> anyhow::Result<()> {
                     *sample.user_header_mut() = info;
                     sample.write_from_fn(|i| values[i])
                 });
-                let visuals = recorder
-                    .is_some()
-                    .then(|| (foxglove::grid(now_ns, geometry, values), scene(&pipeline, &refs, now_ns)));
+                let visuals = recorder.is_some().then(|| {
+                    let (objects, cues) = scene_parts(&pipeline, &refs);
+                    (foxglove::grid(now_ns, geometry, values), foxglove::scene(now_ns, &objects, &cues))
+                });
+                if let Some(live) = &live {
+                    let (objects, cues) = scene_parts(&pipeline, &refs);
+                    live.publish(Frame::Visuals { stamp_ns: now_ns, geometry, values: values.to_vec(), objects, cues });
+                }
                 match sent.map(|s| s.send()) {
                     Ok(Ok(_)) => pipeline.status_mut().fields_published += 1,
                     other => {
@@ -333,6 +380,9 @@ pub fn run(config: &Config) -> anyhow::Result<()> {
                 tracing::debug!("publishing the status failed: {e:?}");
             }
             record(&mut recorder, |rec| rec.status(&s));
+            if let Some(live) = &live {
+                live.publish(Frame::Status(s));
+            }
         }
         if mono >= next_flush {
             next_flush = mono + flush_period;
@@ -353,17 +403,23 @@ pub fn run(config: &Config) -> anyhow::Result<()> {
                 persons = pipeline.recognizer().persons().count(),
                 overruns = s.tick_overruns,
                 publish_errors,
+                live_dropped = live.as_ref().map_or(0, LiveServer::dropped),
                 "summary"
             );
         }
 
         match result {
             // iceoryx2 reports a signal that interrupted the wait as `Interrupt`, whichever it was.
+            // SIGHUP interrupts the wait too; it was handled above and the service goes on.
+            Ok(WaitSetRunResult::Interrupt) if hung_up => {}
             Ok(WaitSetRunResult::TerminationRequest | WaitSetRunResult::Interrupt) => break Ok(()),
             Ok(_) => {}
             Err(e) => break Err(anyhow::anyhow!("the WaitSet failed: {e:?}")),
         }
     };
+    if let Some(live) = live {
+        live.stop();
+    }
     let finished = recorder.map(Recorder::finish).transpose();
     let s = pipeline.status();
     match &outcome {
@@ -388,7 +444,40 @@ fn record(recorder: &mut Option<Recorder>, step: impl FnOnce(&mut Recorder) -> a
     }
 }
 
-fn scene(pipeline: &Pipeline, refs: &[Referent], now_ns: i64) -> serde_json::Value {
+/// Re-reads the config file on SIGHUP and queues the change; a bad file changes nothing (logged).
+fn reload(changes: &Changes, reload: Option<&Reload>) {
+    let Some(reload) = reload else {
+        tracing::warn!("SIGHUP: the daemon runs without --config, there is no file to re-read; nothing changed");
+        return;
+    };
+    match changes.submit_file(&reload.path, |c| reload.apply_overrides(c)) {
+        Ok(changed) => tracing::info!(file = %reload.path.display(), ?changed, "SIGHUP: config re-read"),
+        Err(e) => tracing::error!(file = %reload.path.display(), "SIGHUP: config refused, nothing changed: {e}"),
+    }
+}
+
+/// Applies one checked config change between two ticks: the recogniser takes it, the log and the recording
+/// say so, and the Foxglove clients hear of it.
+fn apply(pipeline: &mut Pipeline, recorder: &mut Option<Recorder>, live: Option<&LiveServer>, change: &mut Change) {
+    if let Err(e) = pipeline.reconfigure(&change.config.recognizer) {
+        // Checked against the same config when it was accepted, so this is not expected.
+        tracing::error!(source = change.source.name(), "config change not applied: {e}");
+        crate::live::refuse(
+            change,
+            &Config { recognizer: pipeline.recognizer().config().clone(), ..change.config.clone() },
+        );
+        return;
+    }
+    let now_ns = realtime_ns();
+    tracing::info!(source = change.source.name(), changed = ?change.changed, "config changed");
+    let (config, changed, source) = (&change.config, &change.changed, change.source.name());
+    record(recorder, |rec| rec.config_change(now_ns, config, changed, source));
+    if let Some(live) = live {
+        live.announce(change);
+    }
+}
+
+fn scene_parts(pipeline: &Pipeline, refs: &[Referent]) -> (Vec<SceneObject>, Vec<CueView>) {
     let objects: Vec<SceneObject> = pipeline
         .recognizer()
         .objects()
@@ -402,5 +491,5 @@ fn scene(pipeline: &Pipeline, refs: &[Referent], now_ns: i64) -> serde_json::Val
         })
         .collect();
     let cues: Vec<CueView> = pipeline.cue_views().copied().collect();
-    foxglove::scene(now_ns, &objects, &cues)
+    (objects, cues)
 }
