@@ -26,7 +26,7 @@ use orr_msgs::{Referent, Status};
 use crate::config::Config;
 use crate::foxglove::{self as fox, GridGeometry, SceneObject};
 use crate::pipeline::CueView;
-use crate::reconfigure::{Change, Changes, parameters};
+use crate::reconfigure::{Change, Changes, named, parameters};
 use crate::record;
 
 /// The address `--foxglove` listens on when given without one: loopback, the Foxglove app's default port.
@@ -149,15 +149,10 @@ impl ParameterHandler for Params {
     ) {
         match self.changes.submit_parameters(&set, responder) {
             Ok(changed) => tracing::debug!(?changed, "foxglove parameter set accepted, applied at the next tick"),
-            Err((e, responder)) => {
+            Err(e) => {
+                // The answer (sent already) carries the values in force, so the panel shows what did not change.
                 tracing::warn!("foxglove parameter set refused: {e}");
                 client.send_error(format!("refused: {e}; nothing changed"));
-                if let Some(responder) = responder {
-                    // Answer with the values in force, so the panel shows what did not change.
-                    let names: Vec<String> = set.into_iter().map(|p| p.name).collect();
-                    let now = parameters(&self.changes.current());
-                    responder.respond(now.into_iter().filter(|p| names.contains(&p.name)).collect());
-                }
             }
         }
     }
@@ -240,16 +235,13 @@ impl LiveServer {
     /// Tells the clients about an applied change: the requester gets its answer, every client subscribed to a
     /// changed parameter gets the new value.
     pub fn announce(&self, change: &mut Change) {
-        let now = parameters(&change.config);
-        let pick =
-            |names: &[String]| -> Vec<Parameter> { now.iter().filter(|p| names.contains(&p.name)).cloned().collect() };
         if let Some((responder, names)) = change.reply.take() {
-            responder.respond(pick(&names));
+            responder.respond(named(&change.config, &names));
         }
         if let Some(handle) = &self.handle
             && !change.changed.is_empty()
         {
-            handle.publish_parameter_values(pick(&change.changed));
+            handle.publish_parameter_values(named(&change.config, &change.changed));
         }
     }
 
@@ -275,10 +267,9 @@ impl Drop for LiveServer {
     }
 }
 
-/// Answers the changes a loop could not apply (it logs why): the requester learns that nothing changed.
+/// Answers a change the loop could not apply (it logs why) with the values in force in `config`.
 pub fn refuse(change: &mut Change, config: &Config) {
     if let Some((responder, names)) = change.reply.take() {
-        let now = parameters(config);
-        responder.respond(now.into_iter().filter(|p| names.contains(&p.name)).collect());
+        responder.respond(named(config, &names));
     }
 }

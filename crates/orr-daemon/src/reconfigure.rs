@@ -67,8 +67,16 @@ pub struct Change {
     pub changed: Vec<String>,
     /// Where it came from.
     pub source: ChangeSource,
-    /// The Foxglove request to answer once it is applied, and the names it set.
-    pub reply: Option<(SetParametersResponder, Vec<String>)>,
+    /// The Foxglove request to answer once it is applied.
+    pub reply: Option<Reply>,
+}
+
+/// A Foxglove set request to answer, and the names it set.
+pub type Reply = (SetParametersResponder, Vec<String>);
+
+/// The parameters of `config` called `names`.
+pub fn named(config: &Config, names: &[String]) -> Vec<Parameter> {
+    parameters(config).into_iter().filter(|p| names.contains(&p.name)).collect()
 }
 
 /// The leaves of the config's `[recognizer]` table by dotted key (tables joined by `.`, arrays of tables by
@@ -284,17 +292,23 @@ impl Changes {
     }
 
     /// Checks `make(current)` and, when it is good, queues it with `reply`; the check and the queueing happen
-    /// under one lock, so changes are applied in the order they were checked, each against the one before.
+    /// under one lock, so changes are applied in the order they were checked, each against the one before. A
+    /// refused change's `reply` is answered at once with the values still in force.
     fn submit(
         &self,
         source: ChangeSource,
         make: impl FnOnce(&Config) -> Result<Config, ConfigError>,
-        reply: Option<(SetParametersResponder, Vec<String>)>,
-    ) -> Result<Vec<String>, (ConfigError, Option<(SetParametersResponder, Vec<String>)>)> {
+        reply: Option<Reply>,
+    ) -> Result<Vec<String>, ConfigError> {
         let mut accepted = self.accepted();
         let new = match make(&accepted) {
             Ok(new) => new,
-            Err(e) => return Err((e, reply)),
+            Err(e) => {
+                if let Some((responder, names)) = reply {
+                    responder.respond(named(&accepted, &names));
+                }
+                return Err(e);
+            }
         };
         let changed = changed_keys(&accepted, &new);
         *accepted = new.clone();
@@ -308,18 +322,18 @@ impl Changes {
         Ok(changed)
     }
 
-    /// Checks a Foxglove parameter set and queues it; the responder is answered once the loop has applied it.
+    /// Checks a Foxglove parameter set and queues it; the responder is answered once the loop has applied it,
+    /// or at once with the values in force when the set is refused.
     ///
     /// # Errors
-    /// Why it was refused, with the responder back to answer (nothing was queued).
+    /// Why it was refused; nothing was queued.
     pub fn submit_parameters(
         &self,
         set: &[Parameter],
         responder: SetParametersResponder,
-    ) -> Result<Vec<String>, (ConfigError, Option<SetParametersResponder>)> {
+    ) -> Result<Vec<String>, ConfigError> {
         let names: Vec<String> = set.iter().map(|p| p.name.clone()).collect();
         self.submit(ChangeSource::Foxglove, |c| with_parameters(c, set), Some((responder, names)))
-            .map_err(|(e, reply)| (e, reply.map(|(r, _)| r)))
     }
 
     /// Reads `path` again (as `--config` was read), applies `overrides` (the command line's), checks the result
@@ -339,7 +353,6 @@ impl Changes {
             },
             None,
         )
-        .map_err(|(e, _)| e)
     }
 }
 

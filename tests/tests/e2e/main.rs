@@ -6,6 +6,7 @@ mod cli;
 mod event_mode;
 mod faults;
 mod fuzz_regressions;
+mod live;
 mod load;
 mod python;
 mod recognition;
