@@ -75,7 +75,6 @@ pub struct Pipeline {
     labels: BTreeMap<u32, String>,
     cues: BTreeMap<(u32, u8), CueView>,
     referents: Vec<orr_msgs::Referent>,
-    tick: u64,
     tick_mode: TickMode,
     last_dt_secs: f64,
 }
@@ -100,7 +99,6 @@ impl Pipeline {
             labels: BTreeMap::new(),
             cues: BTreeMap::new(),
             referents: Vec::new(),
-            tick: 0,
             tick_mode: config.daemon.tick_mode,
             last_dt_secs: 0.0,
         })
@@ -148,12 +146,7 @@ impl Pipeline {
     fn accept_cue(&mut self, cue: &Cue, recv_ns: i64) -> Result<(), Rejection> {
         cue.validate(&self.limits)
             .map_err(|reason| Rejection::new(reason, describe_wire_cue(reason, cue, &self.limits)))?;
-        if cue.stamp_ns > recv_ns.saturating_add(self.tolerance_ns) {
-            return Err(Rejection::new(
-                RejectReason::StampInFuture,
-                format!("cue stamp is {:.3} s ahead of the daemon's clock", (cue.stamp_ns - recv_ns) as f64 * 1e-9),
-            ));
-        }
+        self.check_stamp("cue", cue.stamp_ns, recv_ns)?;
         let modality = usize::from(cue.modality);
         let (core, ray) = if cue.kind == CUE_KIND_POINT {
             (CoreCue::point(modality, cue.origin[0], cue.origin[1]), None)
@@ -183,6 +176,17 @@ impl Pipeline {
         Ok(())
     }
 
+    /// Checks the stamp of a `what` received at `recv_ns` against the daemon's clock.
+    fn check_stamp(&self, what: &str, stamp_ns: i64, recv_ns: i64) -> Result<(), Rejection> {
+        if stamp_ns > recv_ns.saturating_add(self.tolerance_ns) {
+            return Err(Rejection::new(
+                RejectReason::StampInFuture,
+                format!("{what} stamp is {:.3} s ahead of the daemon's clock", (stamp_ns - recv_ns) as f64 * 1e-9),
+            ));
+        }
+        Ok(())
+    }
+
     /// Takes in an object list received at `recv_ns`; it replaces the current list as a whole.
     ///
     /// # Errors
@@ -207,15 +211,7 @@ impl Pipeline {
             };
             Rejection::new(reason, detail)
         })?;
-        if list.stamp_ns > recv_ns.saturating_add(self.tolerance_ns) {
-            return Err(Rejection::new(
-                RejectReason::StampInFuture,
-                format!(
-                    "object list stamp is {:.3} s ahead of the daemon's clock",
-                    (list.stamp_ns - recv_ns) as f64 * 1e-9
-                ),
-            ));
-        }
+        self.check_stamp("object list", list.stamp_ns, recv_ns)?;
         if let Some(last) = self.last_objects_stamp_ns.filter(|last| list.stamp_ns < *last) {
             return Err(Rejection::new(
                 RejectReason::StampBackwards,
@@ -247,12 +243,12 @@ impl Pipeline {
         let now_ns = now_ns.max(prev_ns);
         let dt_secs = field_dt_secs(self.tick_mode, self.recognizer.config().dt_secs, prev_ns, now_ns);
         self.last_dt_secs = dt_secs;
-        self.tick += 1;
         self.status.ticks += 1;
-        let tick = self.tick;
         self.referents.clear();
-        if let Ok(referents) = self.recognizer.step_for(now_ns, dt_secs) {
-            self.referents.extend(referents.iter().map(|r| to_wire(r, tick)));
+        // Cannot fail: the time is held at the recogniser's and `field_dt_secs` is always > 0.
+        if self.recognizer.step_for(now_ns, dt_secs).is_ok() {
+            let tick = self.recognizer.tick();
+            self.referents.extend(self.recognizer.referents().iter().map(|r| to_wire(r, tick)));
         }
         let persons: Vec<u32> = self.recognizer.persons().collect();
         self.cues.retain(|(p, _), _| persons.contains(p));
@@ -276,7 +272,7 @@ impl Pipeline {
 
     /// The daemon's tick counter (the same as [`orr_msgs::Referent::tick`] of the last tick).
     pub fn tick_count(&self) -> u64 {
-        self.tick
+        self.recognizer.tick()
     }
 }
 

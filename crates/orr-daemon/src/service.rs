@@ -4,6 +4,9 @@
 use std::time::{Duration, Instant};
 
 use anyhow::Context as _;
+use iceoryx2::port::listener::Listener;
+use iceoryx2::port::publisher::Publisher;
+use iceoryx2::port::subscriber::Subscriber;
 use iceoryx2::prelude::*;
 use iceoryx2::waitset::WaitSetRunResult;
 use orr_msgs::{
@@ -59,6 +62,10 @@ pub fn cleanup_dead_nodes() -> u32 {
 
 /// Runs the service until SIGTERM or SIGINT, recording to the config's `record` path if it has one.
 ///
+/// The parts: [`Ports`] (the iceoryx2 services and ports), a [`Ticker`] (when the recogniser runs, in either
+/// tick mode), a [`Schedule`] of the periodic jobs (field, status, flush, cleanup, summary), and the
+/// [`Service`], whose [`Service::turn`] is everything one wake-up of the WaitSet does.
+///
 /// # Errors
 /// When the services cannot be opened or the WaitSet fails; bad input never is an error.
 pub fn run(config: &Config) -> anyhow::Result<()> {
@@ -68,295 +75,51 @@ pub fn run(config: &Config) -> anyhow::Result<()> {
         .name(&NodeName::new("orr-daemon").context("node name")?)
         .create::<ipc::Service>()
         .context("creating the iceoryx2 node")?;
-
-    let service_name = |name: &str| ServiceName::new(name).with_context(|| format!("service name {name:?}"));
-    let cues_name = service_name(services.cues())?;
-    let objects_name = service_name(services.objects())?;
-    let open = |what: &str| format!("opening {what} (is another peer using other settings or types?)");
-    let cues = CUES_SETTINGS
-        .apply(node.service_builder(&cues_name).publish_subscribe::<Cue>())
-        .open_or_create()
-        .with_context(|| open(services.cues()))?;
-    let cues_event = INPUT_EVENT_SETTINGS
-        .apply(node.service_builder(&cues_name).event())
-        .open_or_create()
-        .with_context(|| open("the cues event service"))?;
-    let objects = OBJECTS_SETTINGS
-        .apply(node.service_builder(&objects_name).publish_subscribe::<ObjectList>())
-        .open_or_create()
-        .with_context(|| open(services.objects()))?;
-    let objects_event = INPUT_EVENT_SETTINGS
-        .apply(node.service_builder(&objects_name).event())
-        .open_or_create()
-        .with_context(|| open("the objects event service"))?;
-    let referents = REFERENTS_SETTINGS
-        .apply(node.service_builder(&service_name(services.referents())?).publish_subscribe::<Referent>())
-        .enable_safe_overflow(true)
-        .open_or_create()
-        .with_context(|| open(services.referents()))?;
-    let field = FIELD_SETTINGS
-        .apply(
-            node.service_builder(&service_name(services.field())?)
-                .publish_subscribe::<[f32]>()
-                .user_header::<FieldInfo>(),
-        )
-        .enable_safe_overflow(true)
-        .open_or_create()
-        .with_context(|| open(services.field()))?;
-    let status = STATUS_SETTINGS
-        .apply(node.service_builder(&service_name(services.status())?).publish_subscribe::<Status>())
-        .enable_safe_overflow(true)
-        .open_or_create()
-        .with_context(|| open(services.status()))?;
-
-    let cue_sub = cues.subscriber_builder().create().context("cue subscriber")?;
-    let cue_listener = cues_event.listener_builder().create().context("cue listener")?;
-    let object_sub = objects.subscriber_builder().create().context("object subscriber")?;
-    let object_listener = objects_event.listener_builder().create().context("object listener")?;
-    // A stalled or crashed subscriber must never block the daemon: the output services are opened with safe
-    // overflow (the subscriber's oldest sample is replaced), and should a peer have created one without it,
-    // the open above fails instead; the publishers discard rather than retry on a full buffer besides.
-    let referent_pub = referents
-        .publisher_builder()
-        .backpressure_strategy(BackpressureStrategy::DiscardData)
-        .create()
-        .context("referent publisher")?;
-    let mut pipeline = Pipeline::new(config).context("building the recogniser")?;
-    let grid = *pipeline.recognizer().grid();
-    let geometry = GridGeometry { rows: grid.rows, cols: grid.cols, cell_size_m: grid.cell_size_m };
-    let field_pub = field
-        .publisher_builder()
-        .initial_max_slice_len(grid.cells())
-        .backpressure_strategy(BackpressureStrategy::DiscardData)
-        .create()
-        .context("field publisher")?;
-    let status_pub = status
-        .publisher_builder()
-        .backpressure_strategy(BackpressureStrategy::DiscardData)
-        .create()
-        .context("status publisher")?;
-
-    let mut recorder = match &config.daemon.record {
+    let pipeline = Pipeline::new(config).context("building the recogniser")?;
+    let ports = Ports::open(&node, &services, pipeline.recognizer().grid().cells())?;
+    let recorder = match &config.daemon.record {
         Some(path) => Some(Recorder::create(path, config)?),
         None => None,
     };
 
     let waitset = WaitSetBuilder::new().create::<ipc::Service>().context("creating the WaitSet")?;
-    let _cue_guard = waitset.attach_notification(&cue_listener).context("attaching the cue listener")?;
-    let _object_guard = waitset.attach_notification(&object_listener).context("attaching the object listener")?;
-    let period = config.daemon.tick_period();
-    let event_mode = config.daemon.tick_mode == TickMode::Event;
-    // Fixed mode ticks on the WaitSet's interval. Event mode has no interval: it waits with a timeout until the
-    // next tick is due (one period after the last tick, or the minimum spacing after it when cues are waiting).
-    let tick_guard =
-        if event_mode { None } else { Some(waitset.attach_interval(period).context("attaching the tick interval")?) };
-    let min_interval = Duration::from_secs_f64(config.daemon.event_min_interval_secs);
-
+    let _cue_guard = waitset.attach_notification(&ports.cue_listener).context("attaching the cue listener")?;
+    let _object_guard = waitset.attach_notification(&ports.object_listener).context("attaching the object listener")?;
     let started = Instant::now();
-    let field_every = if config.daemon.field_rate_hz > 0.0 {
-        Some(((config.daemon.rate_hz / config.daemon.field_rate_hz).round() as u64).max(1))
-    } else {
+    let ticker = Ticker::new(config, started);
+    // Fixed mode ticks on the WaitSet's interval. Event mode has no interval: it waits with a timeout until the
+    // next tick is due (see `Ticker::timeout`).
+    let tick_guard = if ticker.event_mode {
         None
+    } else {
+        Some(waitset.attach_interval(ticker.period).context("attaching the tick interval")?)
     };
-    // Event mode ticks irregularly, so the field goes out by tick time rather than every k-th tick.
-    let field_period_ns = (config.daemon.field_rate_hz > 0.0).then(|| (1e9 / config.daemon.field_rate_hz) as i64);
-    let mut next_field_ns = i64::MIN;
-    // Event mode: an accepted cue is waiting for a tick (deferred by the minimum spacing).
-    let mut cue_pending = false;
-    let status_period = Duration::from_secs_f64(1.0 / config.daemon.status_rate_hz);
-    let summary_period = Duration::from_secs_f64(config.daemon.summary_secs);
-    let flush_period = Duration::from_secs_f64(config.daemon.record_flush_secs);
-    let (mut next_status, mut next_summary, mut next_flush) =
-        (started, started + summary_period, started + flush_period);
-    let mut next_cleanup = started + DEAD_NODE_CLEANUP_PERIOD;
-    let mut last_tick: Option<Instant> = None;
-    let mut reject_log = RejectLog::new(REJECT_LOG_PERIOD);
-    let rest_u = config.recognizer.field.h as f32;
-    let rest_field = vec![rest_u; grid.cells()];
-    let field_person = config.daemon.field_person_id;
-    let mut publish_errors = 0u64;
+    let mut service = Service::new(config, &ports, pipeline, recorder, ticker, started);
 
     tracing::info!(
         prefix = services.prefix(),
         rate_hz = config.daemon.rate_hz,
         tick_mode = config.daemon.tick_mode.name(),
         field_rate_hz = config.daemon.field_rate_hz,
-        record = ?recorder.as_ref().and_then(|r| r.path()).map(|p| p.display().to_string()),
+        record = ?service.recorder.as_ref().and_then(|r| r.path()).map(|p| p.display().to_string()),
         "orr-daemon running"
     );
 
     let outcome = loop {
-        let mut tick_due = false;
+        let mut interval_fired = false;
         let result = match &tick_guard {
             Some(guard) => waitset.wait_and_process_once(|id| {
                 if id.has_event_from(guard) {
-                    tick_due = true;
+                    interval_fired = true;
                 }
                 CallbackProgression::Continue
             }),
-            None => {
-                let wait = if cue_pending { min_interval } else { period };
-                let deadline = last_tick.unwrap_or(started) + wait;
-                let timeout = deadline.saturating_duration_since(Instant::now());
-                waitset.wait_and_process_once_with_timeout(|_| CallbackProgression::Continue, timeout)
-            }
+            None => waitset.wait_and_process_once_with_timeout(
+                |_| CallbackProgression::Continue,
+                service.ticker.timeout(Instant::now()),
+            ),
         };
-        // Drain every listener on every wake-up: an undrained one wakes the WaitSet again at once.
-        for listener in [&cue_listener, &object_listener] {
-            if let Err(e) = listener.try_wait(|_| {}) {
-                tracing::warn!("listener error: {e:?}");
-            }
-        }
-        // Objects first: a cue refers to the scene it was made in.
-        loop {
-            match object_sub.receive() {
-                Ok(Some(sample)) => {
-                    let list: ObjectList = *sample;
-                    drop(sample);
-                    let recv_ns = realtime_ns();
-                    let outcome = pipeline.on_objects(&list, recv_ns);
-                    if let Err(r) = &outcome {
-                        reject_log.warn(r.reason, &r.detail);
-                    }
-                    record(&mut recorder, |rec| rec.objects(&list, recv_ns, &outcome));
-                }
-                Ok(None) => break,
-                Err(e) => {
-                    tracing::warn!("receiving object lists failed: {e:?}");
-                    break;
-                }
-            }
-        }
-        loop {
-            match cue_sub.receive() {
-                Ok(Some(sample)) => {
-                    let cue: Cue = *sample;
-                    drop(sample);
-                    let recv_ns = realtime_ns();
-                    let outcome = pipeline.on_cue(&cue, recv_ns);
-                    match &outcome {
-                        Ok(()) => cue_pending = event_mode,
-                        Err(r) => reject_log.warn(r.reason, &r.detail),
-                    }
-                    record(&mut recorder, |rec| rec.cue(&cue, recv_ns, &outcome));
-                }
-                Ok(None) => break,
-                Err(e) => {
-                    tracing::warn!("receiving cues failed: {e:?}");
-                    break;
-                }
-            }
-        }
-
-        if event_mode {
-            let since = Instant::now().saturating_duration_since(last_tick.unwrap_or(started));
-            tick_due = (cue_pending && since >= min_interval) || since >= period;
-        }
-        if tick_due {
-            cue_pending = false;
-            let mono = Instant::now();
-            if last_tick.is_some_and(|t| mono.duration_since(t) > period.mul_f64(1.5)) {
-                pipeline.status_mut().tick_overruns += 1;
-            }
-            last_tick = Some(mono);
-            let (now_ns, refs) = pipeline.tick(realtime_ns());
-            let refs: Vec<Referent> = refs.to_vec();
-            let tick = pipeline.tick_count();
-            for r in &refs {
-                match referent_pub.send_copy(*r) {
-                    Ok(_) => pipeline.status_mut().referents_published += 1,
-                    Err(e) => {
-                        publish_errors += 1;
-                        tracing::debug!("publishing a referent failed: {e:?}");
-                    }
-                }
-            }
-            if recorder.is_some() {
-                let labelled: Vec<(Referent, Option<String>)> = refs
-                    .iter()
-                    .map(|r| (*r, r.object().and_then(|id| pipeline.label(id)).map(str::to_owned)))
-                    .collect();
-                record(&mut recorder, |rec| rec.tick(tick, now_ns, &labelled));
-            }
-            let field_due = if event_mode {
-                field_period_ns.is_some_and(|p| {
-                    let due = now_ns >= next_field_ns;
-                    if due {
-                        next_field_ns = now_ns.saturating_add(p);
-                    }
-                    due
-                })
-            } else {
-                field_every.is_some_and(|k| tick % k == 0)
-            };
-            if field_due {
-                let values = pipeline.recognizer().field(field_person).map_or(rest_field.as_slice(), |f| f.u());
-                let info = FieldInfo {
-                    stamp_ns: now_ns,
-                    tick,
-                    rows: grid.rows as u32,
-                    cols: grid.cols as u32,
-                    cell_size_m: grid.cell_size_m,
-                    origin_x_m: 0.0,
-                    origin_y_m: 0.0,
-                };
-                let sent = field_pub.loan_slice_uninit(values.len()).map(|mut sample| {
-                    *sample.user_header_mut() = info;
-                    sample.write_from_fn(|i| values[i])
-                });
-                let visuals = recorder
-                    .is_some()
-                    .then(|| (foxglove::grid(now_ns, geometry, values), scene(&pipeline, &refs, now_ns)));
-                match sent.map(|s| s.send()) {
-                    Ok(Ok(_)) => pipeline.status_mut().fields_published += 1,
-                    other => {
-                        publish_errors += 1;
-                        tracing::debug!("publishing the field failed: {other:?}");
-                    }
-                }
-                if let Some((grid_json, scene_json)) = visuals {
-                    record(&mut recorder, |rec| rec.visuals(now_ns, &grid_json, &scene_json));
-                }
-            }
-        }
-
-        let mono = Instant::now();
-        if mono >= next_status {
-            next_status = mono + status_period;
-            let s = {
-                let s = pipeline.status_mut();
-                s.stamp_ns = realtime_ns();
-                s.uptime_ns = u64::try_from(started.elapsed().as_nanos()).unwrap_or(u64::MAX);
-                *s
-            };
-            if let Err(e) = status_pub.send_copy(s) {
-                tracing::debug!("publishing the status failed: {e:?}");
-            }
-            record(&mut recorder, |rec| rec.status(&s));
-        }
-        if mono >= next_flush {
-            next_flush = mono + flush_period;
-            record(&mut recorder, |rec| rec.flush_and_rotate());
-        }
-        if mono >= next_cleanup {
-            next_cleanup = mono + DEAD_NODE_CLEANUP_PERIOD;
-            cleanup_dead_nodes();
-        }
-        if mono >= next_summary {
-            next_summary = mono + summary_period;
-            let s = pipeline.status();
-            tracing::info!(
-                ticks = s.ticks,
-                cues = s.received_cues,
-                objects = s.received_objects,
-                rejected = s.rejected_total,
-                persons = pipeline.recognizer().persons().count(),
-                overruns = s.tick_overruns,
-                publish_errors,
-                "summary"
-            );
-        }
-
+        service.turn(interval_fired);
         match result {
             // iceoryx2 reports a signal that interrupted the wait as `Interrupt`, whichever it was.
             Ok(WaitSetRunResult::TerminationRequest | WaitSetRunResult::Interrupt) => break Ok(()),
@@ -364,20 +127,454 @@ pub fn run(config: &Config) -> anyhow::Result<()> {
             Err(e) => break Err(anyhow::anyhow!("the WaitSet failed: {e:?}")),
         }
     };
-    let finished = recorder.map(Recorder::finish).transpose();
-    let s = pipeline.status();
-    match &outcome {
-        Ok(()) => tracing::info!(
-            ticks = s.ticks,
-            cues = s.received_cues,
-            rejected = s.rejected_total,
-            referents = s.referents_published,
-            "orr-daemon stopped on SIGTERM or SIGINT"
-        ),
-        Err(e) => tracing::error!("{e:#}"),
+    service.finish(outcome)
+}
+
+/// The daemon's iceoryx2 ports: the two inputs (a subscriber and the listener its publishers notify) and the
+/// three outputs.
+struct Ports {
+    cue_sub: Subscriber<ipc::Service, Cue, ()>,
+    cue_listener: Listener<ipc::Service>,
+    object_sub: Subscriber<ipc::Service, ObjectList, ()>,
+    object_listener: Listener<ipc::Service>,
+    referent_pub: Publisher<ipc::Service, Referent, ()>,
+    field_pub: Publisher<ipc::Service, [f32], FieldInfo>,
+    status_pub: Publisher<ipc::Service, Status, ()>,
+}
+
+impl Ports {
+    /// Opens (or creates) the services under the prefix with the contract's settings and makes the ports;
+    /// `field_cells` is the length of a field sample.
+    fn open(node: &Node<ipc::Service>, services: &Services, field_cells: usize) -> anyhow::Result<Self> {
+        let service_name = |name: &str| ServiceName::new(name).with_context(|| format!("service name {name:?}"));
+        let cues_name = service_name(services.cues())?;
+        let objects_name = service_name(services.objects())?;
+        let open = |what: &str| format!("opening {what} (is another peer using other settings or types?)");
+        let cues = CUES_SETTINGS
+            .apply(node.service_builder(&cues_name).publish_subscribe::<Cue>())
+            .open_or_create()
+            .with_context(|| open(services.cues()))?;
+        let cues_event = INPUT_EVENT_SETTINGS
+            .apply(node.service_builder(&cues_name).event())
+            .open_or_create()
+            .with_context(|| open("the cues event service"))?;
+        let objects = OBJECTS_SETTINGS
+            .apply(node.service_builder(&objects_name).publish_subscribe::<ObjectList>())
+            .open_or_create()
+            .with_context(|| open(services.objects()))?;
+        let objects_event = INPUT_EVENT_SETTINGS
+            .apply(node.service_builder(&objects_name).event())
+            .open_or_create()
+            .with_context(|| open("the objects event service"))?;
+        let referents = REFERENTS_SETTINGS
+            .apply(node.service_builder(&service_name(services.referents())?).publish_subscribe::<Referent>())
+            .enable_safe_overflow(true)
+            .open_or_create()
+            .with_context(|| open(services.referents()))?;
+        let field = FIELD_SETTINGS
+            .apply(
+                node.service_builder(&service_name(services.field())?)
+                    .publish_subscribe::<[f32]>()
+                    .user_header::<FieldInfo>(),
+            )
+            .enable_safe_overflow(true)
+            .open_or_create()
+            .with_context(|| open(services.field()))?;
+        let status = STATUS_SETTINGS
+            .apply(node.service_builder(&service_name(services.status())?).publish_subscribe::<Status>())
+            .enable_safe_overflow(true)
+            .open_or_create()
+            .with_context(|| open(services.status()))?;
+
+        // A stalled or crashed subscriber must never block the daemon: the output services are opened with safe
+        // overflow (the subscriber's oldest sample is replaced), and should a peer have created one without it,
+        // the open above fails instead; the publishers discard rather than retry on a full buffer besides.
+        Ok(Self {
+            cue_sub: cues.subscriber_builder().create().context("cue subscriber")?,
+            cue_listener: cues_event.listener_builder().create().context("cue listener")?,
+            object_sub: objects.subscriber_builder().create().context("object subscriber")?,
+            object_listener: objects_event.listener_builder().create().context("object listener")?,
+            referent_pub: referents
+                .publisher_builder()
+                .backpressure_strategy(BackpressureStrategy::DiscardData)
+                .create()
+                .context("referent publisher")?,
+            field_pub: field
+                .publisher_builder()
+                .initial_max_slice_len(field_cells)
+                .backpressure_strategy(BackpressureStrategy::DiscardData)
+                .create()
+                .context("field publisher")?,
+            status_pub: status
+                .publisher_builder()
+                .backpressure_strategy(BackpressureStrategy::DiscardData)
+                .create()
+                .context("status publisher")?,
+        })
     }
-    finished.context("finishing the recording")?;
-    outcome
+
+    /// Drains both listeners: an undrained one wakes the WaitSet again at once.
+    fn drain_listeners(&self) {
+        for listener in [&self.cue_listener, &self.object_listener] {
+            if let Err(e) = listener.try_wait(|_| {}) {
+                tracing::warn!("listener error: {e:?}");
+            }
+        }
+    }
+}
+
+/// Hands every waiting sample of `sub` to `take`, oldest first.
+fn drain<T: Copy + std::fmt::Debug + ZeroCopySend>(
+    sub: &Subscriber<ipc::Service, T, ()>,
+    what: &str,
+    mut take: impl FnMut(T),
+) {
+    loop {
+        match sub.receive() {
+            Ok(Some(sample)) => {
+                let value = *sample;
+                drop(sample);
+                take(value);
+            }
+            Ok(None) => break,
+            Err(e) => {
+                tracing::warn!("receiving {what} failed: {e:?}");
+                break;
+            }
+        }
+    }
+}
+
+/// When the recogniser runs. Fixed mode: whenever the WaitSet's interval fires. Event mode: once an accepted
+/// cue is waiting and the minimum spacing since the last tick has passed, or one period after the last tick.
+struct Ticker {
+    event_mode: bool,
+    period: Duration,
+    min_interval: Duration,
+    started: Instant,
+    last_tick: Option<Instant>,
+    /// Event mode: an accepted cue is waiting for a tick (deferred by the minimum spacing).
+    cue_pending: bool,
+}
+
+impl Ticker {
+    fn new(config: &Config, started: Instant) -> Self {
+        Self {
+            event_mode: config.daemon.tick_mode == TickMode::Event,
+            period: config.daemon.tick_period(),
+            min_interval: Duration::from_secs_f64(config.daemon.event_min_interval_secs),
+            started,
+            last_tick: None,
+            cue_pending: false,
+        }
+    }
+
+    /// Event mode: how long the WaitSet may sleep until the next tick is due (one period after the last tick,
+    /// or the minimum spacing after it when a cue is waiting).
+    fn timeout(&self, now: Instant) -> Duration {
+        let wait = if self.cue_pending { self.min_interval } else { self.period };
+        (self.last_tick.unwrap_or(self.started) + wait).saturating_duration_since(now)
+    }
+
+    /// A cue was accepted.
+    fn cue_accepted(&mut self) {
+        self.cue_pending = self.event_mode;
+    }
+
+    /// Whether a tick is due now, after the inputs were taken in.
+    fn is_due(&self, interval_fired: bool, now: Instant) -> bool {
+        if !self.event_mode {
+            return interval_fired;
+        }
+        let since = now.saturating_duration_since(self.last_tick.unwrap_or(self.started));
+        (self.cue_pending && since >= self.min_interval) || since >= self.period
+    }
+
+    /// A tick starts at `now`; returns whether it came more than 1.5 periods after the last one (an overrun).
+    fn start(&mut self, now: Instant) -> bool {
+        self.cue_pending = false;
+        let overrun = self.last_tick.is_some_and(|t| now.duration_since(t) > self.period.mul_f64(1.5));
+        self.last_tick = Some(now);
+        overrun
+    }
+}
+
+/// When the field goes out (`daemon.field_rate_hz`; 0: never).
+enum FieldSchedule {
+    Off,
+    /// Fixed mode: every k-th tick.
+    EveryKthTick(u64),
+    /// Event mode ticks irregularly, so the field goes out by tick time.
+    ByTickTime {
+        period_ns: i64,
+        next_ns: i64,
+    },
+}
+
+impl FieldSchedule {
+    fn new(config: &Config) -> Self {
+        let d = &config.daemon;
+        match (d.field_rate_hz > 0.0, d.tick_mode) {
+            (false, _) => Self::Off,
+            (true, TickMode::Fixed) => Self::EveryKthTick(((d.rate_hz / d.field_rate_hz).round() as u64).max(1)),
+            (true, TickMode::Event) => {
+                Self::ByTickTime { period_ns: (1e9 / d.field_rate_hz) as i64, next_ns: i64::MIN }
+            }
+        }
+    }
+
+    /// Whether the field goes out after tick number `tick` at `now_ns`.
+    fn due(&mut self, tick: u64, now_ns: i64) -> bool {
+        match self {
+            Self::Off => false,
+            Self::EveryKthTick(k) => tick.is_multiple_of(*k),
+            Self::ByTickTime { period_ns, next_ns } => {
+                let due = now_ns >= *next_ns;
+                if due {
+                    *next_ns = now_ns.saturating_add(*period_ns);
+                }
+                due
+            }
+        }
+    }
+}
+
+/// A job that runs every `period` of the monotonic clock.
+struct Periodic {
+    period: Duration,
+    next: Instant,
+}
+
+impl Periodic {
+    /// First due at `first`.
+    fn new(period: Duration, first: Instant) -> Self {
+        Self { period, next: first }
+    }
+
+    /// Whether it is due at `now`; if so, the next time is one period from now.
+    fn due(&mut self, now: Instant) -> bool {
+        let due = now >= self.next;
+        if due {
+            self.next = now + self.period;
+        }
+        due
+    }
+}
+
+/// The periodic jobs: the field after ticks, and by the monotonic clock the status (at once, then every
+/// `1 / status_rate_hz`), the recording's flush and rotation, the dead-node cleanup and the summary line.
+struct Schedule {
+    field: FieldSchedule,
+    status: Periodic,
+    flush: Periodic,
+    cleanup: Periodic,
+    summary: Periodic,
+}
+
+impl Schedule {
+    fn new(config: &Config, started: Instant) -> Self {
+        let d = &config.daemon;
+        let after = |period: Duration| Periodic::new(period, started + period);
+        Self {
+            field: FieldSchedule::new(config),
+            status: Periodic::new(Duration::from_secs_f64(1.0 / d.status_rate_hz), started),
+            flush: after(Duration::from_secs_f64(d.record_flush_secs)),
+            cleanup: after(DEAD_NODE_CLEANUP_PERIOD),
+            summary: after(Duration::from_secs_f64(d.summary_secs)),
+        }
+    }
+}
+
+/// The running service: the pipeline between the ports, the recording, and when what is due.
+struct Service<'p> {
+    ports: &'p Ports,
+    pipeline: Pipeline,
+    recorder: Option<Recorder>,
+    ticker: Ticker,
+    schedule: Schedule,
+    reject_log: RejectLog,
+    geometry: GridGeometry,
+    /// The field published while the field's person is not tracked: every cell at rest (`h`).
+    rest_field: Vec<f32>,
+    field_person: u32,
+    publish_errors: u64,
+    started: Instant,
+}
+
+impl<'p> Service<'p> {
+    fn new(
+        config: &Config,
+        ports: &'p Ports,
+        pipeline: Pipeline,
+        recorder: Option<Recorder>,
+        ticker: Ticker,
+        started: Instant,
+    ) -> Self {
+        let grid = *pipeline.recognizer().grid();
+        Self {
+            ports,
+            recorder,
+            ticker,
+            schedule: Schedule::new(config, started),
+            reject_log: RejectLog::new(REJECT_LOG_PERIOD),
+            geometry: GridGeometry { rows: grid.rows, cols: grid.cols, cell_size_m: grid.cell_size_m },
+            rest_field: vec![config.recognizer.field.h as f32; grid.cells()],
+            field_person: config.daemon.field_person_id,
+            publish_errors: 0,
+            started,
+            pipeline,
+        }
+    }
+
+    /// One wake-up: take in every waiting input (objects first: a cue refers to the scene it was made in),
+    /// tick if a tick is due, then run the periodic jobs that are due.
+    fn turn(&mut self, interval_fired: bool) {
+        self.ports.drain_listeners();
+        self.receive_inputs();
+        if self.ticker.is_due(interval_fired, Instant::now()) {
+            self.tick();
+        }
+        self.run_periodic_jobs(Instant::now());
+    }
+
+    fn receive_inputs(&mut self) {
+        drain(&self.ports.object_sub, "object lists", |list| {
+            let recv_ns = realtime_ns();
+            let outcome = self.pipeline.on_objects(&list, recv_ns);
+            if let Err(r) = &outcome {
+                self.reject_log.warn(r.reason, &r.detail);
+            }
+            record(&mut self.recorder, |rec| rec.objects(&list, recv_ns, &outcome));
+        });
+        drain(&self.ports.cue_sub, "cues", |cue| {
+            let recv_ns = realtime_ns();
+            let outcome = self.pipeline.on_cue(&cue, recv_ns);
+            match &outcome {
+                Ok(()) => self.ticker.cue_accepted(),
+                Err(r) => self.reject_log.warn(r.reason, &r.detail),
+            }
+            record(&mut self.recorder, |rec| rec.cue(&cue, recv_ns, &outcome));
+        });
+    }
+
+    /// Runs the recogniser, publishes and records its referents, and the field when it is due.
+    fn tick(&mut self) {
+        if self.ticker.start(Instant::now()) {
+            self.pipeline.status_mut().tick_overruns += 1;
+        }
+        let (now_ns, refs) = self.pipeline.tick(realtime_ns());
+        let refs: Vec<Referent> = refs.to_vec();
+        let tick = self.pipeline.tick_count();
+        for r in &refs {
+            match self.ports.referent_pub.send_copy(*r) {
+                Ok(_) => self.pipeline.status_mut().referents_published += 1,
+                Err(e) => {
+                    self.publish_errors += 1;
+                    tracing::debug!("publishing a referent failed: {e:?}");
+                }
+            }
+        }
+        if self.recorder.is_some() {
+            let labelled: Vec<(Referent, Option<String>)> = refs
+                .iter()
+                .map(|r| (*r, r.object().and_then(|id| self.pipeline.label(id)).map(str::to_owned)))
+                .collect();
+            record(&mut self.recorder, |rec| rec.tick(tick, now_ns, &labelled));
+        }
+        if self.schedule.field.due(tick, now_ns) {
+            self.publish_field(tick, now_ns, &refs);
+        }
+    }
+
+    /// Publishes the field of the field's person (at rest while that person is not tracked) and records it
+    /// with the scene.
+    fn publish_field(&mut self, tick: u64, now_ns: i64, refs: &[Referent]) {
+        let values = self.pipeline.recognizer().field(self.field_person).map_or(self.rest_field.as_slice(), |f| f.u());
+        let info = FieldInfo {
+            stamp_ns: now_ns,
+            tick,
+            rows: self.geometry.rows as u32,
+            cols: self.geometry.cols as u32,
+            cell_size_m: self.geometry.cell_size_m,
+            origin_x_m: 0.0,
+            origin_y_m: 0.0,
+        };
+        let sent = self.ports.field_pub.loan_slice_uninit(values.len()).map(|mut sample| {
+            *sample.user_header_mut() = info;
+            sample.write_from_fn(|i| values[i])
+        });
+        let visuals = self
+            .recorder
+            .is_some()
+            .then(|| (foxglove::grid(now_ns, self.geometry, values), scene(&self.pipeline, refs, now_ns)));
+        match sent.map(|s| s.send()) {
+            Ok(Ok(_)) => self.pipeline.status_mut().fields_published += 1,
+            other => {
+                self.publish_errors += 1;
+                tracing::debug!("publishing the field failed: {other:?}");
+            }
+        }
+        if let Some((grid_json, scene_json)) = visuals {
+            record(&mut self.recorder, |rec| rec.visuals(now_ns, &grid_json, &scene_json));
+        }
+    }
+
+    fn run_periodic_jobs(&mut self, now: Instant) {
+        if self.schedule.status.due(now) {
+            self.publish_status();
+        }
+        if self.schedule.flush.due(now) {
+            record(&mut self.recorder, Recorder::flush_and_rotate);
+        }
+        if self.schedule.cleanup.due(now) {
+            cleanup_dead_nodes();
+        }
+        if self.schedule.summary.due(now) {
+            let s = self.pipeline.status();
+            tracing::info!(
+                ticks = s.ticks,
+                cues = s.received_cues,
+                objects = s.received_objects,
+                rejected = s.rejected_total,
+                persons = self.pipeline.recognizer().persons().count(),
+                overruns = s.tick_overruns,
+                publish_errors = self.publish_errors,
+                "summary"
+            );
+        }
+    }
+
+    /// Publishes and records the counters, stamped now.
+    fn publish_status(&mut self) {
+        let s = {
+            let s = self.pipeline.status_mut();
+            s.stamp_ns = realtime_ns();
+            s.uptime_ns = u64::try_from(self.started.elapsed().as_nanos()).unwrap_or(u64::MAX);
+            *s
+        };
+        if let Err(e) = self.ports.status_pub.send_copy(s) {
+            tracing::debug!("publishing the status failed: {e:?}");
+        }
+        record(&mut self.recorder, |rec| rec.status(&s));
+    }
+
+    /// Finishes the recording and logs how the service ended.
+    fn finish(self, outcome: anyhow::Result<()>) -> anyhow::Result<()> {
+        let finished = self.recorder.map(Recorder::finish).transpose();
+        let s = self.pipeline.status();
+        match &outcome {
+            Ok(()) => tracing::info!(
+                ticks = s.ticks,
+                cues = s.received_cues,
+                rejected = s.rejected_total,
+                referents = s.referents_published,
+                "orr-daemon stopped on SIGTERM or SIGINT"
+            ),
+            Err(e) => tracing::error!("{e:#}"),
+        }
+        finished.context("finishing the recording")?;
+        outcome
+    }
 }
 
 /// Runs one recording step; a write error stops the recording (with a log line), never the service.
