@@ -266,9 +266,9 @@ pub struct ChangeQueue {
 }
 
 impl ChangeQueue {
-    /// The changes accepted since the last call, oldest first.
-    pub fn drain(&self) -> impl Iterator<Item = Change> + '_ {
-        self.rx.try_iter()
+    /// The oldest change accepted and not yet taken, if any.
+    pub fn next(&self) -> Option<Change> {
+        self.rx.try_recv().ok()
     }
 }
 
