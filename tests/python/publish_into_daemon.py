@@ -23,26 +23,13 @@ def load_msgs(path):
 
 
 def run(msgs, prefix, timeout_secs=20.0):
-    names = msgs.services(prefix)
     node = iox2.NodeBuilder.new().create(iox2.ServiceType.Ipc)
-
-    cues_name = iox2.ServiceName.new(names.cues)
-    cues = msgs.CUES_SETTINGS.apply(node.service_builder(cues_name).publish_subscribe(msgs.Cue)).open_or_create()
-    cues_event = msgs.INPUT_EVENT_SETTINGS.apply(node.service_builder(cues_name).event()).open_or_create()
-    objects_name = iox2.ServiceName.new(names.objects)
-    objects = msgs.OBJECTS_SETTINGS.apply(
-        node.service_builder(objects_name).publish_subscribe(msgs.ObjectList)
-    ).open_or_create()
-    objects_event = msgs.INPUT_EVENT_SETTINGS.apply(node.service_builder(objects_name).event()).open_or_create()
-    referents = msgs.REFERENTS_SETTINGS.apply(
-        node.service_builder(iox2.ServiceName.new(names.referents)).publish_subscribe(msgs.Referent)
-    ).open_or_create()
-
-    cue_publisher = cues.publisher_builder().create()
-    cue_notifier = cues_event.notifier_builder().create()
-    object_publisher = objects.publisher_builder().create()
-    object_notifier = objects_event.notifier_builder().create()
-    referent_subscriber = referents.subscriber_builder().create()
+    services = msgs.open_services(node, prefix)
+    cue_publisher = services.cues.publisher_builder().create()
+    cue_notifier = services.cues_event.notifier_builder().create()
+    object_publisher = services.objects.publisher_builder().create()
+    object_notifier = services.objects_event.notifier_builder().create()
+    referent_subscriber = services.referents.subscriber_builder().create()
 
     object_publisher.send_copy(
         msgs.ObjectList.from_objects(
@@ -77,7 +64,7 @@ def run(msgs, prefix, timeout_secs=20.0):
     finally:
         # Ports, then services, then the node: nothing is left behind in /dev/shm.
         del cue_publisher, cue_notifier, object_publisher, object_notifier, referent_subscriber
-        del cues, cues_event, objects, objects_event, referents
+        del services
         del node
     return result
 

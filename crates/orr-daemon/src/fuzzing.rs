@@ -15,10 +15,10 @@
 
 use arbitrary::{Arbitrary, Unstructured};
 use orr_core::{Cue as CoreCue, Object as CoreObject, Ray, Recognizer, RecognizerConfig, State};
-use orr_msgs::{Cue, ObjectList, RejectReason, Status};
+use orr_msgs::{Cue, ObjectList, RejectReason, Status, WireBytes, from_bytes};
 
 use crate::config::Config;
-use crate::pipeline::{Pipeline, WireBytes, from_bytes};
+use crate::pipeline::Pipeline;
 
 /// The daemon's clock at the start of an [`ingest`] run (an arbitrary fixed moment, 2023-11-14).
 pub const T0_NS: i64 = 1_700_000_000_000_000_000;

@@ -353,41 +353,10 @@ fn object_rejection(e: ObjectError) -> Rejection {
     Rejection::new(reason, format!("object list: {e}"))
 }
 
-/// The bytes of a wire message, for recording.
-pub fn bytes_of<T: WireBytes>(value: &T) -> &[u8] {
-    // SAFETY: `WireBytes` is implemented only for the repr(C) orr-msgs types, which have no implicit padding
-    // (orr-msgs checks that every byte belongs to a field), so every byte is initialised.
-    unsafe { std::slice::from_raw_parts((value as *const T).cast::<u8>(), std::mem::size_of::<T>()) }
-}
-
-/// A wire message from its bytes, if the length is right.
-pub fn from_bytes<T: WireBytes>(bytes: &[u8]) -> Option<T> {
-    if bytes.len() != std::mem::size_of::<T>() {
-        return None;
-    }
-    // SAFETY: the length matches and every bit pattern is a valid value of these plain-data types (integers,
-    // floats and byte arrays only); `read_unaligned` copes with any alignment of the buffer.
-    Some(unsafe { std::ptr::read_unaligned(bytes.as_ptr().cast::<T>()) })
-}
-
-/// The plain-data wire types whose bytes can be recorded and read back.
-///
-/// # Safety
-/// Only for `repr(C)` types without padding whose every bit pattern is valid.
-pub unsafe trait WireBytes: Copy {}
-// SAFETY: plain data without padding (checked in orr-msgs).
-unsafe impl WireBytes for Cue {}
-// SAFETY: as above.
-unsafe impl WireBytes for ObjectList {}
-// SAFETY: as above.
-unsafe impl WireBytes for orr_msgs::Referent {}
-// SAFETY: as above.
-unsafe impl WireBytes for Status {}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-    use orr_msgs::{MODALITY_POINTING, Object};
+    use orr_msgs::{MODALITY_POINTING, Object, bytes_of};
 
     #[test]
     fn a_pointed_at_object_is_recognised_and_bad_input_is_counted() {
@@ -515,13 +484,5 @@ mod tests {
         assert_eq!(a, run().0);
         assert_eq!(last.state, orr_msgs::STATE_RECOGNIZED);
         assert_eq!(last.object(), Some(2));
-    }
-
-    #[test]
-    fn wire_bytes_round_trip() {
-        let cue = Cue::ray(5, 1, 0, [f64::NAN, 0.0, 1.0], [0.0, 1.0, -1.0]).with_confidence(0.5);
-        let back: Cue = from_bytes(bytes_of(&cue)).unwrap();
-        assert_eq!(bytes_of(&back), bytes_of(&cue));
-        assert!(from_bytes::<Cue>(&[0; 3]).is_none());
     }
 }

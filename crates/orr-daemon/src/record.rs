@@ -11,12 +11,12 @@ use std::time::Instant;
 
 use base64::Engine as _;
 use base64::engine::general_purpose::STANDARD as BASE64;
-use orr_msgs::{Cue, ObjectList, Referent, RejectReason, Status};
+use orr_msgs::{Cue, ObjectList, Referent, RejectReason, Status, bytes_of};
 use serde_json::{Value, json};
 
 use crate::config::Config;
 use crate::foxglove;
-use crate::pipeline::{Rejection, bytes_of};
+use crate::pipeline::Rejection;
 
 /// Topic of the received cues.
 pub const TOPIC_CUES: &str = "/orr/cues";

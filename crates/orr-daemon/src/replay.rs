@@ -10,11 +10,11 @@ use base64::Engine as _;
 use base64::engine::general_purpose::STANDARD as BASE64;
 use mcap::read::Options;
 use mcap::records::Record;
-use orr_msgs::{Cue, ObjectList, Referent};
+use orr_msgs::{Cue, ObjectList, Referent, WireBytes, bytes_of, from_bytes};
 use serde_json::Value;
 
 use crate::config::Config;
-use crate::pipeline::{Pipeline, Rejection, WireBytes, bytes_of, from_bytes};
+use crate::pipeline::{Pipeline, Rejection};
 use crate::record::{METADATA_NAME, TOPIC_CUES, TOPIC_OBJECTS, TOPIC_REFERENTS, TOPIC_TICKS};
 
 /// What a replay found.

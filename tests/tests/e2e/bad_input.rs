@@ -5,8 +5,10 @@
 //! counters and the bounded-rate log.
 
 use orr_daemon::config::Config;
-use orr_daemon::pipeline::{Pipeline, bytes_of};
-use orr_msgs::{Cue, MODALITY_GAZE, MODALITY_POINTING, Object, ObjectList, RejectReason, STATE_IDLE, STATE_RECOGNIZED};
+use orr_daemon::pipeline::Pipeline;
+use orr_msgs::{
+    Cue, MODALITY_GAZE, MODALITY_POINTING, Object, ObjectList, RejectReason, STATE_IDLE, STATE_RECOGNIZED, bytes_of,
+};
 use orr_tests::{Daemon, Peer, TIMEOUT, now_ns, run_cli, unique_prefix};
 
 use crate::{three_objects, tmp_dir};

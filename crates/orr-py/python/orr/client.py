@@ -2,9 +2,10 @@
 
 ``orr.Client`` talks to the daemon over iceoryx2 shared memory with the official ``iceoryx2`` wheel
 (``pip install iceoryx2==0.10.0``, or ``pip install ./crates/orr-py[client]``) and the wire types of
-``orr.msgs``. It opens every service with ``open_or_create`` and the shared ``*_SETTINGS``, as every
-peer must (docs/MESSAGES.md), so the daemon may start before or after the client, and it notifies the
-paired event service after each send so the daemon wakes at once.
+``orr.msgs``. It opens every service with ``msgs.open_services`` (``open_or_create`` and the
+shared ``*_SETTINGS``, as every peer must, docs/MESSAGES.md), so the daemon may start before or
+after the client, and it notifies the paired event service after each send so the daemon wakes at
+once.
 
 Units and frames are those of the wire: metres in the table frame (origin at one corner of the
 2 m x 1 m placement area, x along its width, y along its depth, z up), stamps in nanoseconds since
@@ -331,7 +332,7 @@ class Client:
         except Exception as e:
             raise ClientError(f"cannot create the iceoryx2 node: {e!r}") from e
         self._ports: List[Any] = []
-        self._services: List[Any] = []
+        self._services: Optional[msgs.OpenServices] = None
         try:
             self._open()
         except BaseException:
@@ -340,22 +341,6 @@ class Client:
         self._closed = False
 
     # -- setup ---------------------------------------------------------------------------------
-
-    def _service_name(self, name: str) -> Any:
-        try:
-            return self._iox2.ServiceName.new(name)
-        except Exception as e:
-            raise ValueError(f"invalid service name {name!r} (from the prefix): {e}") from None
-
-    def _open_service(self, what: str, builder: Any) -> Any:
-        try:
-            service = builder.open_or_create()
-        except Exception as e:
-            raise ClientError(
-                f"cannot open {what!r} (is another peer using other settings or types?): {e!r}"
-            ) from e
-        self._services.append(service)
-        return service
 
     def _port(self, what: str, factory: Any) -> Any:
         try:
@@ -366,59 +351,21 @@ class Client:
         return port
 
     def _open(self) -> None:
-        iox2, node, names = self._iox2, self._node, self._names
-        cues_name = self._service_name(names.cues)
-        objects_name = self._service_name(names.objects)
-        cues = self._open_service(
-            names.cues,
-            msgs.CUES_SETTINGS.apply(node.service_builder(cues_name).publish_subscribe(msgs.Cue)),
-        )
-        cues_event = self._open_service(
-            names.cues + " (event)",
-            msgs.INPUT_EVENT_SETTINGS.apply(node.service_builder(cues_name).event()),
-        )
-        objects = self._open_service(
-            names.objects,
-            msgs.OBJECTS_SETTINGS.apply(
-                node.service_builder(objects_name).publish_subscribe(msgs.ObjectList)
-            ),
-        )
-        objects_event = self._open_service(
-            names.objects + " (event)",
-            msgs.INPUT_EVENT_SETTINGS.apply(node.service_builder(objects_name).event()),
-        )
-        self._referents_service = self._open_service(
-            names.referents,
-            msgs.REFERENTS_SETTINGS.apply(
-                node.service_builder(self._service_name(names.referents)).publish_subscribe(
-                    msgs.Referent
-                )
-            ),
-        )
-        field = self._open_service(
-            names.field,
-            msgs.FIELD_SETTINGS.apply(
-                node.service_builder(self._service_name(names.field))
-                .publish_subscribe(iox2.Slice[ctypes.c_float])
-                .user_header(msgs.FieldInfo)
-            ),
-        )
-        status = self._open_service(
-            names.status,
-            msgs.STATUS_SETTINGS.apply(
-                node.service_builder(self._service_name(names.status)).publish_subscribe(
-                    msgs.Status
-                )
-            ),
-        )
-        self._cue_pub = self._port(names.cues, cues.publisher_builder())
-        self._cue_notifier = self._port(names.cues, cues_event.notifier_builder())
-        self._object_pub = self._port(names.objects, objects.publisher_builder())
-        self._object_notifier = self._port(names.objects, objects_event.notifier_builder())
-        self._object_sub = self._port(names.objects, objects.subscriber_builder())
-        self._referent_sub = self._port(names.referents, self._referents_service.subscriber_builder())
-        self._field_sub = self._port(names.field, field.subscriber_builder())
-        self._status_sub = self._port(names.status, status.subscriber_builder())
+        names = self._names
+        try:
+            opened = msgs.open_services(self._node, names.prefix)
+        except msgs.OpenError as e:
+            raise ClientError(str(e)) from e
+        self._services = opened
+        self._referents_service = opened.referents
+        self._cue_pub = self._port(names.cues, opened.cues.publisher_builder())
+        self._cue_notifier = self._port(names.cues, opened.cues_event.notifier_builder())
+        self._object_pub = self._port(names.objects, opened.objects.publisher_builder())
+        self._object_notifier = self._port(names.objects, opened.objects_event.notifier_builder())
+        self._object_sub = self._port(names.objects, opened.objects.subscriber_builder())
+        self._referent_sub = self._port(names.referents, opened.referents.subscriber_builder())
+        self._field_sub = self._port(names.field, opened.field.subscriber_builder())
+        self._status_sub = self._port(names.status, opened.status.subscriber_builder())
         self._last_objects: Optional[List[msgs.ObjectEntry]] = None
 
     # -- lifetime ------------------------------------------------------------------------------
@@ -452,7 +399,7 @@ class Client:
             except Exception:  # pragma: no cover - best effort at teardown
                 pass
         self._ports.clear()
-        self._services.clear()
+        self._services = None
         for attr in (
             "_cue_pub",
             "_cue_notifier",

@@ -1,10 +1,14 @@
+# Generated from the Rust crate orr-msgs, the single source of the wire contract: do not edit.
+# The types, fields, constants, names and settings come from its definitions, the methods from
+# crates/orr-msgs/python/msgs_parts.py. Regenerate after a change to either with
+#     ORR_BLESS=1 cargo test -p orr-msgs --test python_mirror
+# (without ORR_BLESS, that test fails while this file is out of date).
 """The orr-daemon wire contract as ``ctypes`` structures.
 
-A pure-Python mirror of the Rust crate ``orr-msgs``: every payload the daemon exchanges over
-iceoryx2 shared memory, with the same field order, types, sizes, alignments and iceoryx2 type
-names (``type_name()``), so that the official ``iceoryx2`` wheel from PyPI can publish and
-receive them. A test in ``crates/orr-msgs/tests/python_mirror.rs`` checks the agreement; the
-contract itself is documented in ``docs/MESSAGES.md``.
+A pure-Python mirror of the Rust crate ``orr-msgs``, generated from it: every payload the daemon
+exchanges over iceoryx2 shared memory, with the same field order, types, sizes, alignments and
+iceoryx2 type names (``type_name()``), so that the official ``iceoryx2`` wheel from PyPI can
+publish and receive them. The contract itself is documented in ``docs/MESSAGES.md``.
 
 Frames and units: the *table frame* has its origin at one corner of the 2.0 m x 1.0 m placement
 area, x along its width, y along its depth, z up, metres. ``stamp_ns`` is nanoseconds since the
@@ -12,17 +16,16 @@ Unix epoch on ``CLOCK_REALTIME`` (``time.time_ns()``), as the sender saw it.
 
 Example::
 
-    import ctypes, time
+    import time
     import iceoryx2 as iox2
     from orr import msgs
 
     node = iox2.NodeBuilder.new().create(iox2.ServiceType.Ipc)
-    name = iox2.ServiceName.new(msgs.services().cues)
-    service = msgs.CUES_SETTINGS.apply(
-        node.service_builder(name).publish_subscribe(msgs.Cue)
-    ).open_or_create()
-    publisher = service.publisher_builder().create()
+    services = msgs.open_services(node)  # every service under the prefix "orr"
+    publisher = services.cues.publisher_builder().create()
+    notifier = services.cues_event.notifier_builder().create()
     publisher.send_copy(msgs.Cue.pointing_point(1.2, 0.4, stamp_ns=time.time_ns()))
+    notifier.notify()
 """
 
 from __future__ import annotations
@@ -32,11 +35,11 @@ import enum
 from typing import Any, Dict, Iterable, List, NamedTuple, Optional, Sequence, Tuple, Union
 
 __all__ = [
+    "CUES_SETTINGS",
     "CUE_FLAG_CONFIDENCE",
     "CUE_FLAG_VARIANCE",
     "CUE_KIND_POINT",
     "CUE_KIND_RAY",
-    "CUES_SETTINGS",
     "Cue",
     "DEFAULT_PREFIX",
     "EventSettings",
@@ -54,10 +57,29 @@ __all__ = [
     "Object",
     "ObjectEntry",
     "ObjectList",
+    "ObjectSpec",
+    "OpenError",
+    "OpenServices",
     "PubSubSettings",
     "REFERENTS_SETTINGS",
+    "REJECT_DUPLICATE_ID",
+    "REJECT_INVALID_CONFIDENCE",
+    "REJECT_INVALID_VARIANCE",
+    "REJECT_NEGATIVE_RADIUS",
+    "REJECT_NON_FINITE",
+    "REJECT_OFF_TABLE",
+    "REJECT_OTHER",
+    "REJECT_OVER_CAPACITY",
+    "REJECT_PERSON_BEYOND_BOUND",
+    "REJECT_RAY_AWAY",
+    "REJECT_RAY_PARALLEL",
     "REJECT_REASON_COUNT",
     "REJECT_REASON_NAMES",
+    "REJECT_STAMP_BACKWARDS",
+    "REJECT_STAMP_IN_FUTURE",
+    "REJECT_UNKNOWN_KIND",
+    "REJECT_UNKNOWN_MODALITY",
+    "REJECT_ZERO_DIRECTION",
     "Referent",
     "RejectReason",
     "STATE_IDLE",
@@ -66,84 +88,92 @@ __all__ = [
     "STATUS_SETTINGS",
     "Services",
     "Status",
+    "Vec3",
+    "open_services",
     "services",
     "state_name",
 ]
 
-# --------------------------------------------------------------------------------------------
-# Constants (the same values as in Rust)
-# --------------------------------------------------------------------------------------------
+# Constants
 
 MODALITY_GAZE: int = 0
-"""Modality index of gaze cues in the paper preset."""
+"""Modality index of gaze cues in the paper preset (the daemon's configured modality 0)."""
 MODALITY_POINTING: int = 1
-"""Modality index of pointing cues in the paper preset."""
-
+"""Modality index of pointing cues in the paper preset (the daemon's configured modality 1)."""
 CUE_KIND_POINT: int = 0
-"""``Cue.kind``: a hit point on the table (``origin[0]``, ``origin[1]``; ``origin[2]`` = 0)."""
+"""``Cue.kind``: a hit point on the table; ``origin[0]``, ``origin[1]`` hold x, y (m),
+``origin[2]`` is 0.
+"""
 CUE_KIND_RAY: int = 1
-"""``Cue.kind``: a ray from ``origin`` along ``direction`` in the table frame."""
-
-CUE_FLAG_VARIANCE: int = 1 << 0
-"""``Cue.flags`` bit 0: ``variance_m2`` is given."""
-CUE_FLAG_CONFIDENCE: int = 1 << 1
+"""``Cue.kind``: a ray in the table frame, from ``origin`` (m) along ``direction`` (any length >
+0).
+"""
+CUE_FLAG_VARIANCE: int = 1
+"""``Cue.flags`` bit 0: ``variance_m2`` is given and overrides the modality's default."""
+CUE_FLAG_CONFIDENCE: int = 2
 """``Cue.flags`` bit 1: ``confidence`` is given."""
-
 STATE_IDLE: int = 0
-"""``Referent.state``: not referring to anything."""
+"""``Referent.state`` ``"idle"``: No evidence for any object; the person is not referring to
+anything.
+"""
 STATE_TRACKING: int = 1
-"""``Referent.state``: a candidate is selected but not yet recognised."""
+"""``Referent.state`` ``"tracking"``: The field has a peak over an object (the candidate), not yet
+stable enough.
+"""
 STATE_RECOGNIZED: int = 2
-"""``Referent.state``: ``object_id`` is recognised as the referent."""
-
+"""``Referent.state`` ``"recognized"``: An object has been recognised as the referent
+(``Referent.object_id``).
+"""
 MAX_OBJECTS: int = 64
-"""Capacity of ``ObjectList.objects``."""
+"""Capacity of ``ObjectList.objects``; a longer list cannot be sent."""
 LABEL_LEN: int = 32
-"""Bytes in ``Object.label`` (UTF-8, NUL-padded)."""
+"""Size in bytes of ``Object.label`` (UTF-8, NUL-padded, not necessarily NUL-terminated)."""
 REJECT_REASON_COUNT: int = 16
-"""Length of ``Status.rejected_by_reason``."""
+"""Length of ``Status.rejected_by_reason``: one counter per ``RejectReason``."""
+MAX_PUBLISHERS: int = 16
+"""Publishers per service: many perception processes feed one daemon."""
+MAX_SUBSCRIBERS: int = 16
+"""Subscribers per service."""
+MAX_NODES: int = 36
+"""Nodes per service: every publisher and subscriber may live in a process of its own."""
 
-_STATE_NAMES = {STATE_IDLE: "idle", STATE_TRACKING: "tracking", STATE_RECOGNIZED: "recognized"}
-
-
-def state_name(state: int) -> Optional[str]:
-    """The name of a ``Referent.state`` value ("idle", "tracking", "recognized"), or None."""
-    return _STATE_NAMES.get(state)
+_STATE_NAMES: Dict[int, str] = {0: "idle", 1: "tracking", 2: "recognized"}
 
 
 class RejectReason(enum.IntEnum):
-    """Why the daemon rejected an input message; the value indexes ``Status.rejected_by_reason``."""
+    """Why the daemon rejected an input message; the value indexes ``Status.rejected_by_reason``.
+    """
 
     NON_FINITE = 0
     """A used field is NaN or infinite."""
     ZERO_DIRECTION = 1
     """A ray's direction is the zero vector."""
     UNKNOWN_MODALITY = 2
-    """The modality is not one the daemon is configured with."""
+    """A cue's modality is not one the daemon is configured with."""
     UNKNOWN_KIND = 3
-    """The kind is neither CUE_KIND_POINT nor CUE_KIND_RAY."""
+    """A cue's kind is neither ``CUE_KIND_POINT`` nor ``CUE_KIND_RAY``."""
     OVER_CAPACITY = 4
-    """An object list's count exceeds MAX_OBJECTS."""
+    """An object list's ``count`` exceeds ``MAX_OBJECTS``."""
     NEGATIVE_RADIUS = 5
     """An object has a negative footprint radius."""
     DUPLICATE_ID = 6
     """Two objects in one list share an id."""
     PERSON_BEYOND_BOUND = 7
-    """The person id is at or beyond the configured number of persons."""
+    """A cue's person id is at or beyond the configured number of persons."""
     RAY_PARALLEL = 8
-    """A ray is parallel to the table and never hits it."""
+    """A ray is parallel to the table plane and never hits it."""
     RAY_AWAY = 9
-    """A ray points away from the table."""
+    """A ray points away from the table (it would hit behind its origin)."""
     OFF_TABLE = 10
-    """The hit point lies outside the placement area (plus margin)."""
+    """The hit point lies outside the placement area (plus the configured margin)."""
     STAMP_IN_FUTURE = 11
-    """The stamp is too far ahead of the daemon's clock."""
+    """The stamp is further ahead of the daemon's clock than the configured tolerance."""
     STAMP_BACKWARDS = 12
     """The stamp is older than the last accepted message of the same source."""
     INVALID_VARIANCE = 13
     """The variance flag is set but the variance is not > 0."""
     INVALID_CONFIDENCE = 14
-    """The confidence flag is set but the confidence is outside 0..1."""
+    """The confidence flag is set but the confidence is outside 0..=1."""
     OTHER = 15
     """Any other reason (see the daemon's log)."""
 
@@ -152,9 +182,6 @@ class RejectReason(enum.IntEnum):
         """The snake_case name used by the daemon: ``"non_finite"``, ``"ray_away"``, ..."""
         return self.name.lower()
 
-
-REJECT_REASON_NAMES: Tuple[str, ...] = tuple(r.reason_name for r in RejectReason)
-"""The reason names, indexed by value."""
 
 REJECT_NON_FINITE = RejectReason.NON_FINITE
 REJECT_ZERO_DIRECTION = RejectReason.ZERO_DIRECTION
@@ -172,13 +199,17 @@ REJECT_STAMP_BACKWARDS = RejectReason.STAMP_BACKWARDS
 REJECT_INVALID_VARIANCE = RejectReason.INVALID_VARIANCE
 REJECT_INVALID_CONFIDENCE = RejectReason.INVALID_CONFIDENCE
 REJECT_OTHER = RejectReason.OTHER
-__all__ += [f"REJECT_{r.name}" for r in RejectReason]
+
+
+def state_name(state: int) -> Optional[str]:
+    """The name of a ``Referent.state`` value ("idle", "tracking", "recognized"), or None."""
+    return _STATE_NAMES.get(state)
+
+
+REJECT_REASON_NAMES: Tuple[str, ...] = tuple(r.reason_name for r in RejectReason)
+"""The reason names, indexed by value."""
 
 Vec3 = Sequence[float]
-
-# --------------------------------------------------------------------------------------------
-# Cue
-# --------------------------------------------------------------------------------------------
 
 
 def _vec3(name: str, value: Vec3) -> "ctypes.Array[ctypes.c_double]":
@@ -189,13 +220,31 @@ def _vec3(name: str, value: Vec3) -> "ctypes.Array[ctypes.c_double]":
 
 
 class Cue(ctypes.Structure):
-    """One gaze or pointing cue of one person: a table hit point or a ray (80 bytes).
+    """One attention cue of one person: a gaze or pointing measurement, either as the point where
+    it hits the table or as a ray. Sent on ``<prefix>/cues``. 80 bytes, alignment 8.
 
-    Fields: ``stamp_ns`` (ns, Unix epoch, sender's CLOCK_REALTIME), ``person_id``,
-    ``modality`` (index into the daemon's modalities), ``kind`` (CUE_KIND_*), ``flags``
-    (CUE_FLAG_*), ``origin`` (table frame, m; a point is ``[x, y, 0]``), ``direction`` (table
-    frame, non-zero, rays only), ``variance_m2`` (m^2, if CUE_FLAG_VARIANCE), ``confidence``
-    (0..1, if CUE_FLAG_CONFIDENCE); ``_reserved*`` are zero.
+    Fields (byte offset, type):
+
+    - ``stamp_ns`` (0, i64): Measurement time: ns since the Unix epoch, ``CLOCK_REALTIME``, as the
+      sender saw it.
+    - ``person_id`` (8, u32): Person the cue belongs to, ``0..max_persons`` of the daemon's
+      configuration.
+    - ``modality`` (12, u8): Index into the daemon's configured modalities (paper preset:
+      ``MODALITY_GAZE``, ``MODALITY_POINTING``).
+    - ``kind`` (13, u8): ``CUE_KIND_POINT`` or ``CUE_KIND_RAY``.
+    - ``flags`` (14, u8): Bit set of ``CUE_FLAG_VARIANCE`` and ``CUE_FLAG_CONFIDENCE``; other bits
+      are reserved and must be zero.
+    - ``_reserved0`` (15, u8): Reserved, must be zero.
+    - ``origin`` (16, f64[3]): Table frame, m. Point: ``[x, y, 0]`` of the hit point. Ray: the
+      ray's origin (e.g. the eyes or the index fingertip).
+    - ``direction`` (40, f64[3]): Table frame, unitless direction of the ray (need not be
+      normalised, must not be zero). Unused for a point (send zeros).
+    - ``variance_m2`` (64, f64): Variance of the hit point on the table, m^2, isotropic; overrides
+      the modality's configured variance. Valid only if ``flags & CUE_FLAG_VARIANCE``; must then be
+      > 0.
+    - ``confidence`` (72, f32): Sender's confidence in the measurement, 0..=1, unitless. Valid only
+      if ``flags & CUE_FLAG_CONFIDENCE``.
+    - ``_reserved1`` (76, u8[4]): Reserved, must be zero.
     """
 
     _fields_ = [
@@ -387,17 +436,19 @@ class Cue(ctypes.Structure):
         )
 
 
-# --------------------------------------------------------------------------------------------
-# Objects
-# --------------------------------------------------------------------------------------------
-
-
 class Object(ctypes.Structure):
-    """One object on the table (64 bytes).
+    """One object on the table: an element of ``ObjectList``. 64 bytes, alignment 8.
 
-    Fields: ``id``, ``x_m``, ``y_m`` (footprint centre, table frame, m), ``radius_m``
-    (footprint radius, m, >= 0), ``label`` (32 bytes UTF-8, NUL-padded; use ``get_label`` /
-    ``set_label``).
+    Fields (byte offset, type):
+
+    - ``id`` (0, u32): Sender-chosen id, unique within one list and stable across lists for the
+      same object.
+    - ``_reserved0`` (4, u8[4]): Reserved, must be zero.
+    - ``x_m`` (8, f64): Centre of the footprint, table frame x, m.
+    - ``y_m`` (16, f64): Centre of the footprint, table frame y, m.
+    - ``radius_m`` (24, f64): Radius of the (circular) footprint on the table, m, >= 0.
+    - ``label`` (32, u8[32]): Human-readable label, UTF-8, padded with NUL bytes; may use all 32
+      bytes without a NUL.
     """
 
     _fields_ = [
@@ -406,7 +457,7 @@ class Object(ctypes.Structure):
         ("x_m", ctypes.c_double),
         ("y_m", ctypes.c_double),
         ("radius_m", ctypes.c_double),
-        ("label", ctypes.c_uint8 * LABEL_LEN),
+        ("label", ctypes.c_uint8 * 32),
     ]
 
     id: int
@@ -416,7 +467,7 @@ class Object(ctypes.Structure):
 
     @staticmethod
     def type_name() -> str:
-        """The iceoryx2 type name."""
+        """The iceoryx2 type name, the same as the Rust ``#[type_name]``."""
         return "orr::Object.v1"
 
     def set_label(self, label: str) -> bool:
@@ -452,17 +503,25 @@ ObjectSpec = Union[Tuple[int, float, float, float], Tuple[int, float, float, flo
 
 
 class ObjectList(ctypes.Structure):
-    """The complete current list of objects (4112 bytes); each list replaces the last.
+    """The complete current list of objects on the table; every list replaces the previous one.
+    Sent on ``<prefix>/objects`` (history 1, so a late subscriber gets the current list). 4112
+    bytes, alignment 8.
 
-    Fields: ``stamp_ns`` (ns, Unix epoch, sender's CLOCK_REALTIME), ``count`` (valid entries,
-    0..MAX_OBJECTS), ``objects`` (``Object * MAX_OBJECTS``; entries from ``count`` on are zero).
+    Fields (byte offset, type):
+
+    - ``stamp_ns`` (0, i64): Time the list was observed: ns since the Unix epoch,
+      ``CLOCK_REALTIME``, sender's clock.
+    - ``count`` (8, u32): Number of valid entries at the start of ``objects``, ``0..=MAX_OBJECTS``.
+    - ``_reserved0`` (12, u8[4]): Reserved, must be zero.
+    - ``objects`` (16, Object[64]): The objects; entries at and beyond ``count`` are ignored (send
+      zeros).
     """
 
     _fields_ = [
         ("stamp_ns", ctypes.c_int64),
         ("count", ctypes.c_uint32),
         ("_reserved0", ctypes.c_uint8 * 4),
-        ("objects", Object * MAX_OBJECTS),
+        ("objects", Object * 64),
     ]
 
     stamp_ns: int
@@ -470,7 +529,7 @@ class ObjectList(ctypes.Structure):
 
     @staticmethod
     def type_name() -> str:
-        """The iceoryx2 type name."""
+        """The iceoryx2 type name, the same as the Rust ``#[type_name]``."""
         return "orr::ObjectList.v1"
 
     @classmethod
@@ -521,20 +580,32 @@ class ObjectList(ctypes.Structure):
         return f"ObjectList(stamp_ns={self.stamp_ns}, objects={self.valid_objects()!r})"
 
 
-# --------------------------------------------------------------------------------------------
-# Referent
-# --------------------------------------------------------------------------------------------
-
-
 class Referent(ctypes.Structure):
-    """The recogniser's report for one person at one tick (72 bytes).
+    """The recogniser's report for one person at one tick. Published on ``<prefix>/referents``, one
+    per configured person per tick. 72 bytes, alignment 8.
 
-    Fields: ``stamp_ns`` (daemon's CLOCK_REALTIME, ns), ``tick``, ``person_id``, ``state``
-    (STATE_*), ``has_object`` / ``has_candidate`` / ``has_runner_up`` (0/1), ``object_id``
-    (recognised object), ``candidate_id`` (currently selected object), ``streak`` (ticks the
-    candidate has been selected), ``confidence`` (0..1), ``ambiguity`` (0 clear..1 tie),
-    ``runner_up_id``, ``peak_x_m`` / ``peak_y_m`` (field maximum, table frame, m), ``peak_u``
-    (activation at the maximum).
+    Fields (byte offset, type):
+
+    - ``stamp_ns`` (0, i64): Time of the tick: ns since the Unix epoch, ``CLOCK_REALTIME``, the
+      daemon's clock.
+    - ``tick`` (8, u64): Tick counter of the daemon, from 0 at its start, +1 per tick.
+    - ``person_id`` (16, u32): The person this report is about.
+    - ``state`` (20, u8): ``STATE_IDLE``, ``STATE_TRACKING`` or ``STATE_RECOGNIZED``.
+    - ``has_object`` (21, u8): 1 if ``object_id`` is valid, else 0.
+    - ``has_candidate`` (22, u8): 1 if ``candidate_id`` is valid, else 0.
+    - ``has_runner_up`` (23, u8): 1 if ``runner_up_id`` is valid, else 0.
+    - ``object_id`` (24, u32): The recognised object (``Object.id``); valid if ``has_object``.
+    - ``candidate_id`` (28, u32): The object the field currently selects (may differ from
+      ``object_id`` while a switch is being tracked); valid if ``has_candidate``.
+    - ``streak`` (32, u32): Number of consecutive ticks the candidate has been selected.
+    - ``confidence`` (36, f32): Confidence in the candidate, 0..=1, unitless.
+    - ``ambiguity`` (40, f32): Ambiguity between candidate and runner-up, 0 (clear) ..=1 (tie),
+      unitless.
+    - ``runner_up_id`` (44, u32): The second-best object; valid if ``has_runner_up``.
+    - ``peak_x_m`` (48, f64): Location of the field's maximum, table frame x, m.
+    - ``peak_y_m`` (56, f64): Location of the field's maximum, table frame y, m.
+    - ``peak_u`` (64, f32): Field activation at the maximum, unitless (the field's own units).
+    - ``_reserved0`` (68, u8[4]): Reserved, zero.
     """
 
     _fields_ = [
@@ -576,7 +647,7 @@ class Referent(ctypes.Structure):
 
     @staticmethod
     def type_name() -> str:
-        """The iceoryx2 type name."""
+        """The iceoryx2 type name, the same as the Rust ``#[type_name]``."""
         return "orr::Referent.v1"
 
     @property
@@ -609,18 +680,31 @@ class Referent(ctypes.Structure):
         )
 
 
-# --------------------------------------------------------------------------------------------
-# Field
-# --------------------------------------------------------------------------------------------
-
-
 class FieldInfo(ctypes.Structure):
-    """The user header of ``<prefix>/field``, whose payload is ``iox2.Slice[ctypes.c_float]``
-    of ``rows * cols`` activations, row-major (48 bytes).
+    """The user header of ``<prefix>/field``, whose payload is the field as a ``[f32]`` slice of
+    ``rows * cols`` activations, row-major: element ``r * cols + c`` is the cell whose centre is at
+    ``(origin_x_m + (c + 0.5) * cell_size_m, origin_y_m + (r + 0.5) * cell_size_m)`` in the table
+    frame (rows along y, columns along x). 48 bytes, alignment 8.
 
-    Element ``r * cols + c`` is the cell centred at
-    ``(origin_x_m + (c + 0.5) * cell_size_m, origin_y_m + (r + 0.5) * cell_size_m)``, table frame.
-    Open the service with ``.publish_subscribe(iox2.Slice[ctypes.c_float]).user_header(FieldInfo)``.
+    In iceoryx2 the user header is a second, fixed-size type of a publish-subscribe service:
+    ``node.service_builder(&name).publish_subscribe.<[f32]>().user_header.<FieldInfo>()`` on the
+    Rust side, ``.publish_subscribe(iox2.Slice[ctypes.c_float]).user_header(FieldInfo)`` in Python.
+    Its type name, size and alignment are part of the service's identity like the payload's; a
+    sender fills it through ``sample.user_header_mut()``, a receiver reads
+    ``sample.user_header()``.
+
+    Fields (byte offset, type):
+
+    - ``stamp_ns`` (0, i64): Time of the tick the field belongs to: ns since the Unix epoch,
+      ``CLOCK_REALTIME``, daemon.
+    - ``tick`` (8, u64): The daemon's tick counter (the same as ``Referent.tick``).
+    - ``rows`` (16, u32): Number of rows (cells along y).
+    - ``cols`` (20, u32): Number of columns (cells along x).
+    - ``cell_size_m`` (24, f64): Edge length of a square cell, m.
+    - ``origin_x_m`` (32, f64): Table frame x of the grid's corner (the outer corner of cell (0,
+      0)), m.
+    - ``origin_y_m`` (40, f64): Table frame y of the grid's corner (the outer corner of cell (0,
+      0)), m.
     """
 
     _fields_ = [
@@ -643,20 +727,36 @@ class FieldInfo(ctypes.Structure):
 
     @staticmethod
     def type_name() -> str:
-        """The iceoryx2 type name."""
+        """The iceoryx2 type name, the same as the Rust ``#[type_name]``."""
         return "orr::FieldInfo.v1"
 
     def __len__(self) -> int:
         return int(self.rows) * int(self.cols)
 
 
-# --------------------------------------------------------------------------------------------
-# Status
-# --------------------------------------------------------------------------------------------
-
-
 class Status(ctypes.Structure):
-    """The daemon's counters since its start (216 bytes), published on ``<prefix>/status``."""
+    """The daemon's counters, published on ``<prefix>/status`` (history 1) about once a second. All
+    counters count since the daemon started. 216 bytes, alignment 8.
+
+    Fields (byte offset, type):
+
+    - ``stamp_ns`` (0, i64): Time of publication: ns since the Unix epoch, ``CLOCK_REALTIME``, the
+      daemon's clock.
+    - ``uptime_ns`` (8, u64): Time since the daemon started, ns (monotonic clock).
+    - ``received_cues`` (16, u64): Cue messages received.
+    - ``received_objects`` (24, u64): Object list messages received.
+    - ``accepted_cues`` (32, u64): Cue messages accepted (received and not rejected).
+    - ``accepted_objects`` (40, u64): Object list messages accepted.
+    - ``rejected_total`` (48, u64): Messages (cues and object lists) rejected, for any reason; the
+      sum of ``rejected_by_reason``.
+    - ``rejected_by_reason`` (56, u64[16]): Rejected messages per reason, indexed by
+      ``RejectReason`` value.
+    - ``referents_published`` (184, u64): Referent messages published.
+    - ``fields_published`` (192, u64): Field messages published.
+    - ``ticks`` (200, u64): Recogniser ticks run.
+    - ``tick_overruns`` (208, u64): Ticks that started late because the previous one overran its
+      period.
+    """
 
     _fields_ = [
         ("stamp_ns", ctypes.c_int64),
@@ -666,7 +766,7 @@ class Status(ctypes.Structure):
         ("accepted_cues", ctypes.c_uint64),
         ("accepted_objects", ctypes.c_uint64),
         ("rejected_total", ctypes.c_uint64),
-        ("rejected_by_reason", ctypes.c_uint64 * REJECT_REASON_COUNT),
+        ("rejected_by_reason", ctypes.c_uint64 * 16),
         ("referents_published", ctypes.c_uint64),
         ("fields_published", ctypes.c_uint64),
         ("ticks", ctypes.c_uint64),
@@ -687,7 +787,7 @@ class Status(ctypes.Structure):
 
     @staticmethod
     def type_name() -> str:
-        """The iceoryx2 type name."""
+        """The iceoryx2 type name, the same as the Rust ``#[type_name]``."""
         return "orr::Status.v1"
 
     def rejected(self, reason: Union[str, int]) -> int:
@@ -711,17 +811,92 @@ class Status(ctypes.Structure):
         return {name: int(n) for name, n in zip(REJECT_REASON_NAMES, self.rejected_by_reason)}
 
 
-# --------------------------------------------------------------------------------------------
-# Services and their settings
-# --------------------------------------------------------------------------------------------
+class PubSubSettings(NamedTuple):
+    """Publish-subscribe service settings; every peer opens with ``open_or_create`` and these."""
+
+    max_publishers: int
+    max_subscribers: int
+    max_nodes: int
+    subscriber_max_buffer_size: int
+    history_size: int
+
+    def apply(self, builder: Any) -> Any:
+        """Applies the settings to an ``iceoryx2`` publish-subscribe service builder (each
+        setting is the builder method of the same name)."""
+        for name, value in self._asdict().items():
+            builder = getattr(builder, name)(value)
+        return builder
+
+
+class EventSettings(NamedTuple):
+    """Event service settings for the pairing of an input service."""
+
+    max_notifiers: int
+    max_listeners: int
+    max_nodes: int
+
+    def apply(self, builder: Any) -> Any:
+        """Applies the settings to an ``iceoryx2`` event service builder (each setting is the
+        builder method of the same name)."""
+        for name, value in self._asdict().items():
+            builder = getattr(builder, name)(value)
+        return builder
+
+OBJECTS_SETTINGS = PubSubSettings(
+    max_publishers=16,
+    max_subscribers=16,
+    max_nodes=36,
+    subscriber_max_buffer_size=4,
+    history_size=1,
+)
+"""``<prefix>/objects``: payload ``orr::ObjectList.v1``, paired with an event service of the same
+name.
+"""
+CUES_SETTINGS = PubSubSettings(
+    max_publishers=16,
+    max_subscribers=16,
+    max_nodes=36,
+    subscriber_max_buffer_size=256,
+    history_size=0,
+)
+"""``<prefix>/cues``: payload ``orr::Cue.v1``, paired with an event service of the same name."""
+REFERENTS_SETTINGS = PubSubSettings(
+    max_publishers=16,
+    max_subscribers=16,
+    max_nodes=36,
+    subscriber_max_buffer_size=64,
+    history_size=0,
+)
+"""``<prefix>/referents``: payload ``orr::Referent.v1``."""
+FIELD_SETTINGS = PubSubSettings(
+    max_publishers=16,
+    max_subscribers=16,
+    max_nodes=36,
+    subscriber_max_buffer_size=2,
+    history_size=1,
+)
+"""``<prefix>/field``: payload ``f32 (slice)``, user header ``orr::FieldInfo.v1``."""
+STATUS_SETTINGS = PubSubSettings(
+    max_publishers=16,
+    max_subscribers=16,
+    max_nodes=36,
+    subscriber_max_buffer_size=4,
+    history_size=1,
+)
+"""``<prefix>/status``: payload ``orr::Status.v1``."""
+INPUT_EVENT_SETTINGS = EventSettings(max_notifiers=16, max_listeners=16, max_nodes=36)
+"""The event services paired with ``<prefix>/cues`` and ``<prefix>/objects``."""
 
 DEFAULT_PREFIX: str = "orr"
 """The default service prefix."""
 
+_SERVICE_SUFFIXES: Tuple[str, ...] = ("objects", "cues", "referents", "field", "status")
+
 
 class Services(NamedTuple):
-    """The service names under one prefix. ``cues`` and ``objects`` are also the names of the
-    event services their publishers notify after sending."""
+    """The service names under one prefix. ``cues`` and ``objects`` are also the names of the event
+    services their publishers notify after sending.
+    """
 
     prefix: str
     objects: str
@@ -738,68 +913,87 @@ def services(prefix: str = DEFAULT_PREFIX) -> Services:
         raise ValueError("the service prefix must not be empty")
     if prefix.endswith("/"):
         raise ValueError(f"the service prefix {prefix!r} must not end with '/'")
-    return Services(
-        prefix=prefix,
-        objects=f"{prefix}/objects",
-        cues=f"{prefix}/cues",
-        referents=f"{prefix}/referents",
-        field=f"{prefix}/field",
-        status=f"{prefix}/status",
+    return Services(prefix, *(f"{prefix}/{suffix}" for suffix in _SERVICE_SUFFIXES))
+
+
+class OpenError(RuntimeError):
+    """A service could not be opened: usually another peer created it with other settings or
+    types. The message names the service; ``service`` holds its name."""
+
+    def __init__(self, service: str, message: str) -> None:
+        super().__init__(message)
+        self.service = service
+
+
+class OpenServices(NamedTuple):
+    """The daemon's services under one prefix, opened on a node (``open_services``): the iceoryx2
+    port factories a peer creates its publishers, subscribers, notifiers and listeners from."""
+
+    names: Services
+    """The service names."""
+    cues: Any
+    """``<prefix>/cues``: publish-subscribe of ``Cue``."""
+    cues_event: Any
+    """The event service paired with ``<prefix>/cues``."""
+    objects: Any
+    """``<prefix>/objects``: publish-subscribe of ``ObjectList``."""
+    objects_event: Any
+    """The event service paired with ``<prefix>/objects``."""
+    referents: Any
+    """``<prefix>/referents``: publish-subscribe of ``Referent``."""
+    field: Any
+    """``<prefix>/field``: ``iox2.Slice[ctypes.c_float]`` with the user header ``FieldInfo``."""
+    status: Any
+    """``<prefix>/status``: publish-subscribe of ``Status``."""
+
+
+def open_services(node: Any, prefix: str = DEFAULT_PREFIX) -> OpenServices:
+    """Opens (or creates) every service under ``prefix`` on an ``iceoryx2`` node, each with its
+    settings, as every peer must: the counterpart of the Rust ``Services::open``. The outputs
+    (referents, field, status) insist on safe overflow, like the daemon.
+
+    Raises ValueError for a bad prefix, ImportError without the ``iceoryx2`` wheel and
+    ``OpenError`` naming the first service that could not be opened.
+    """
+    import iceoryx2 as iox2
+
+    names = services(prefix)
+
+    def name(service: str) -> Any:
+        try:
+            return iox2.ServiceName.new(service)
+        except Exception as e:
+            raise ValueError(
+                f"invalid service name {service!r} (from the prefix {prefix!r}): {e}"
+            ) from None
+
+    def open_(service: str, builder: Any) -> Any:
+        try:
+            return builder.open_or_create()
+        except Exception as e:
+            raise OpenError(
+                service,
+                f"cannot open {service!r} (is another peer using other settings or types?): {e!r}",
+            ) from e
+
+    def pubsub(service: str, payload: Any, settings: PubSubSettings, *, output: bool = False) -> Any:
+        builder = settings.apply(node.service_builder(name(service)).publish_subscribe(payload))
+        return open_(service, builder.enable_safe_overflow(True) if output else builder)
+
+    def event(service: str) -> Any:
+        builder = INPUT_EVENT_SETTINGS.apply(node.service_builder(name(service)).event())
+        return open_(f"{service} (event)", builder)
+
+    cues = pubsub(names.cues, Cue, CUES_SETTINGS)
+    cues_event = event(names.cues)
+    objects = pubsub(names.objects, ObjectList, OBJECTS_SETTINGS)
+    objects_event = event(names.objects)
+    referents = pubsub(names.referents, Referent, REFERENTS_SETTINGS, output=True)
+    field_builder = FIELD_SETTINGS.apply(
+        node.service_builder(name(names.field))
+        .publish_subscribe(iox2.Slice[ctypes.c_float])
+        .user_header(FieldInfo)
     )
-
-
-class PubSubSettings(NamedTuple):
-    """Publish-subscribe service settings; every peer opens with ``open_or_create`` and these."""
-
-    max_publishers: int
-    max_subscribers: int
-    max_nodes: int
-    subscriber_max_buffer_size: int
-    history_size: int
-
-    def apply(self, builder: Any) -> Any:
-        """Applies the settings to an ``iceoryx2`` publish-subscribe service builder."""
-        return (
-            builder.max_publishers(self.max_publishers)
-            .max_subscribers(self.max_subscribers)
-            .max_nodes(self.max_nodes)
-            .subscriber_max_buffer_size(self.subscriber_max_buffer_size)
-            .history_size(self.history_size)
-        )
-
-
-class EventSettings(NamedTuple):
-    """Event service settings for the pairing of an input service."""
-
-    max_notifiers: int
-    max_listeners: int
-    max_nodes: int
-
-    def apply(self, builder: Any) -> Any:
-        """Applies the settings to an ``iceoryx2`` event service builder."""
-        return (
-            builder.max_notifiers(self.max_notifiers)
-            .max_listeners(self.max_listeners)
-            .max_nodes(self.max_nodes)
-        )
-
-
-MAX_PUBLISHERS: int = 16
-"""Publishers per service."""
-MAX_SUBSCRIBERS: int = 16
-"""Subscribers per service."""
-MAX_NODES: int = 36
-"""Nodes (processes) per service."""
-
-CUES_SETTINGS = PubSubSettings(MAX_PUBLISHERS, MAX_SUBSCRIBERS, MAX_NODES, 256, 0)
-"""``<prefix>/cues``: deep buffer, no history."""
-OBJECTS_SETTINGS = PubSubSettings(MAX_PUBLISHERS, MAX_SUBSCRIBERS, MAX_NODES, 4, 1)
-"""``<prefix>/objects``: history 1, so a late daemon gets the current list."""
-REFERENTS_SETTINGS = PubSubSettings(MAX_PUBLISHERS, MAX_SUBSCRIBERS, MAX_NODES, 64, 0)
-"""``<prefix>/referents``: several ticks of several persons."""
-FIELD_SETTINGS = PubSubSettings(MAX_PUBLISHERS, MAX_SUBSCRIBERS, MAX_NODES, 2, 1)
-"""``<prefix>/field``: only the latest matters."""
-STATUS_SETTINGS = PubSubSettings(MAX_PUBLISHERS, MAX_SUBSCRIBERS, MAX_NODES, 4, 1)
-"""``<prefix>/status``: history 1."""
-INPUT_EVENT_SETTINGS = EventSettings(MAX_PUBLISHERS, MAX_SUBSCRIBERS, MAX_NODES)
-"""The event services paired with ``<prefix>/cues`` and ``<prefix>/objects``."""
+    field = open_(names.field, field_builder.enable_safe_overflow(True))
+    status = pubsub(names.status, Status, STATUS_SETTINGS, output=True)
+    return OpenServices(names, cues, cues_event, objects, objects_event, referents, field, status)

@@ -1,6 +1,11 @@
-//! The Python mirror (`crates/orr-py/python/orr/msgs.py`) agrees with the Rust types: type names,
-//! sizes, alignments, field names, types, offsets and sizes, plus the constants, reject reason
-//! names and service settings. Skipped (with a message) when `python3` is not on PATH.
+//! The Python mirror (`crates/orr-py/python/orr/msgs.py`) is generated from orr-msgs
+//! ([`generate`]): one test fails while the checked-in file is out of date (and rewrites it with
+//! `ORR_BLESS=1`), another has Python itself describe the `ctypes` structures it defines and
+//! checks them against the Rust types: type names, sizes, alignments, field names, types, offsets
+//! and sizes, plus the constants, reject reason names and service settings. That one is skipped
+//! (with a message) when `python3` is not on PATH.
+
+mod generate;
 
 use std::path::PathBuf;
 use std::process::Command;
@@ -14,7 +19,7 @@ fn script() -> PathBuf {
 }
 
 fn msgs_py() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../orr-py/python/orr/msgs.py")
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(generate::MIRROR_PATH)
 }
 
 /// Runs the script, or `None` if there is no `python3`.
@@ -64,12 +69,37 @@ fn rust_types() -> Value {
                     "size": t.size,
                     "align": t.align,
                     "fields": t.fields.iter().map(|f| json!({
-                        "name": f.name, "type": f.ty, "offset": f.offset, "size": f.size,
+                        "name": f.name, "type": f.ty(), "offset": f.offset, "size": f.size,
                     })).collect::<Vec<_>>(),
                 })
             })
             .collect(),
     )
+}
+
+#[test]
+fn generated_mirror_is_up_to_date() {
+    let fresh = generate::mirror();
+    if std::env::var_os("ORR_BLESS").is_some_and(|v| v == "1") {
+        std::fs::write(msgs_py(), &fresh).expect("writing the mirror");
+        return;
+    }
+    let current = std::fs::read_to_string(msgs_py()).expect("reading the mirror");
+    if current == fresh {
+        return;
+    }
+    let (n, file, generated) = current
+        .lines()
+        .chain(std::iter::repeat("<end of file>"))
+        .zip(fresh.lines().chain(std::iter::repeat("<end of file>")))
+        .enumerate()
+        .find(|(_, (a, b))| a != b)
+        .map_or((0, "", ""), |(n, (a, b))| (n + 1, a, b));
+    panic!(
+        "{} is out of date with orr-msgs; regenerate it with `ORR_BLESS=1 cargo test -p orr-msgs --test \
+         python_mirror`.\nFirst difference, line {n}:\n  file:      {file}\n  generated: {generated}",
+        msgs_py().display()
+    );
 }
 
 #[test]

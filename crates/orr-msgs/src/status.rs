@@ -1,0 +1,101 @@
+//! [`Status`]: the daemon's counters, and the [`RejectReason`]s they count.
+
+use crate::REJECT_REASON_COUNT;
+use iceoryx2::prelude::ZeroCopySend;
+
+wire_enum! {
+    /// Why the daemon rejected an input message. The value indexes
+    /// [`Status::rejected_by_reason`]. A message is counted once, under the first rule it breaks.
+    pub enum RejectReason {
+        /// A used field is NaN or infinite.
+        NonFinite = 0 => "non_finite",
+        /// A ray's direction is the zero vector.
+        ZeroDirection = 1 => "zero_direction",
+        /// A cue's modality is not one the daemon is configured with.
+        UnknownModality = 2 => "unknown_modality",
+        /// A cue's kind is neither [`CUE_KIND_POINT`](crate::CUE_KIND_POINT) nor [`CUE_KIND_RAY`](crate::CUE_KIND_RAY).
+        UnknownKind = 3 => "unknown_kind",
+        /// An object list's `count` exceeds [`MAX_OBJECTS`](crate::MAX_OBJECTS).
+        OverCapacity = 4 => "over_capacity",
+        /// An object has a negative footprint radius.
+        NegativeRadius = 5 => "negative_radius",
+        /// Two objects in one list share an id.
+        DuplicateId = 6 => "duplicate_id",
+        /// A cue's person id is at or beyond the configured number of persons.
+        PersonBeyondBound = 7 => "person_beyond_bound",
+        /// A ray is parallel to the table plane and never hits it.
+        RayParallel = 8 => "ray_parallel",
+        /// A ray points away from the table (it would hit behind its origin).
+        RayAway = 9 => "ray_away",
+        /// The hit point lies outside the placement area (plus the configured margin).
+        OffTable = 10 => "off_table",
+        /// The stamp is further ahead of the daemon's clock than the configured tolerance.
+        StampInFuture = 11 => "stamp_in_future",
+        /// The stamp is older than the last accepted message of the same source.
+        StampBackwards = 12 => "stamp_backwards",
+        /// The variance flag is set but the variance is not > 0.
+        InvalidVariance = 13 => "invalid_variance",
+        /// The confidence flag is set but the confidence is outside 0..=1.
+        InvalidConfidence = 14 => "invalid_confidence",
+        /// Any other reason (see the daemon's log).
+        Other = 15 => "other",
+    }
+}
+
+impl RejectReason {
+    /// The index into [`Status::rejected_by_reason`].
+    #[must_use]
+    pub const fn index(self) -> usize {
+        self as usize
+    }
+}
+
+const _: () = assert!(RejectReason::ALL.len() == REJECT_REASON_COUNT);
+
+wire_struct! {
+    /// The daemon's counters, published on `<prefix>/status` (history 1) about once a second. All
+    /// counters count since the daemon started. 216 bytes, alignment 8.
+    #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+    #[type_name("orr::Status.v1")]
+    pub struct Status {
+        /// Time of publication: ns since the Unix epoch, `CLOCK_REALTIME`, the daemon's clock.
+        pub stamp_ns: i64,
+        /// Time since the daemon started, ns (monotonic clock).
+        pub uptime_ns: u64,
+        /// Cue messages received.
+        pub received_cues: u64,
+        /// Object list messages received.
+        pub received_objects: u64,
+        /// Cue messages accepted (received and not rejected).
+        pub accepted_cues: u64,
+        /// Object list messages accepted.
+        pub accepted_objects: u64,
+        /// Messages (cues and object lists) rejected, for any reason; the sum of `rejected_by_reason`.
+        pub rejected_total: u64,
+        /// Rejected messages per reason, indexed by [`RejectReason`] value.
+        pub rejected_by_reason: [u64; REJECT_REASON_COUNT],
+        /// Referent messages published.
+        pub referents_published: u64,
+        /// Field messages published.
+        pub fields_published: u64,
+        /// Recogniser ticks run.
+        pub ticks: u64,
+        /// Ticks that started late because the previous one overran its period.
+        pub tick_overruns: u64,
+    }
+}
+
+impl Status {
+    /// Number of messages rejected for `reason`.
+    #[must_use]
+    pub const fn rejected(&self, reason: RejectReason) -> u64 {
+        self.rejected_by_reason[reason.index()]
+    }
+
+    /// Counts one rejection for `reason` (and in `rejected_total`), saturating.
+    pub fn record_rejection(&mut self, reason: RejectReason) {
+        let slot = &mut self.rejected_by_reason[reason.index()];
+        *slot = slot.saturating_add(1);
+        self.rejected_total = self.rejected_total.saturating_add(1);
+    }
+}
