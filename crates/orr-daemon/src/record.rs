@@ -43,7 +43,7 @@ const TICK_SCHEMA: &str = r#"{"title": "orr.Tick", "type": "object", "descriptio
 pub(crate) const REFERENT_SCHEMA: &str = r#"{"title": "orr.Referent", "type": "object", "description": "orr::Referent.v1 as JSON; raw is the base64 of its bytes", "properties": {"raw": {"type": "string", "contentEncoding": "base64"}, "tick": {"type": "integer"}, "stamp_ns": {"type": "integer"}, "person_id": {"type": "integer"}, "state": {"type": "string"}, "object_id": {"type": ["integer", "null"]}, "label": {"type": ["string", "null"]}, "candidate_id": {"type": ["integer", "null"]}, "streak": {"type": "integer"}, "confidence": {"type": "number"}, "ambiguity": {"type": "number"}, "runner_up_id": {"type": ["integer", "null"]}, "peak_x_m": {"type": "number"}, "peak_y_m": {"type": "number"}, "peak_u": {"type": "number"}}}"#;
 const CONFIG_SCHEMA: &str = r#"{"title": "orr.ConfigChange", "type": "object", "description": "A config change applied between two ticks, after the first `seq` inputs: config is the whole new config as TOML", "properties": {"seq": {"type": "integer"}, "source": {"type": "string"}, "changed": {"type": "array", "items": {"type": "string"}}, "config": {"type": "string"}}}"#;
 pub(crate) const STATUS_SCHEMA: &str =
-    r#"{"title": "orr.Status", "type": "object", "description": "orr::Status.v1 counters as JSON"}"#;
+    r#"{"title": "orr.Status", "type": "object", "description": "orr::Status.v2 counters as JSON"}"#;
 
 /// Opens and rotates recording files and writes the records.
 pub struct Recorder {
@@ -121,7 +121,7 @@ pub fn status_json(s: &Status) -> Value {
         "received_objects": s.received_objects, "accepted_cues": s.accepted_cues,
         "accepted_objects": s.accepted_objects, "rejected_total": s.rejected_total, "rejected_by_reason": by_reason,
         "referents_published": s.referents_published, "fields_published": s.fields_published, "ticks": s.ticks,
-        "tick_overruns": s.tick_overruns,
+        "tick_overruns": s.tick_overruns, "live_dropped": s.live_dropped,
     })
 }
 

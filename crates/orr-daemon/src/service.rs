@@ -653,6 +653,7 @@ impl<'p> Service<'p> {
             let s = self.pipeline.status_mut();
             s.stamp_ns = realtime_ns();
             s.uptime_ns = u64::try_from(self.started.elapsed().as_nanos()).unwrap_or(u64::MAX);
+            s.live_dropped = self.tuning.live.as_ref().map_or(0, LiveServer::dropped);
             *s
         };
         if let Err(e) = self.ports.status_pub.send_copy(s) {

@@ -125,7 +125,7 @@ mod tests {
             assert!(version.parse::<u32>().is_ok_and(|v| v >= 1), "{constant}");
         }
         for t in layout() {
-            assert_eq!(t.type_name, format!("orr::{}.v1", t.name));
+            assert!(t.type_name.starts_with(&format!("orr::{}.v", t.name)), "{}", t.type_name);
         }
     }
 

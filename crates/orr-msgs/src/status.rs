@@ -54,9 +54,9 @@ const _: () = assert!(RejectReason::ALL.len() == REJECT_REASON_COUNT);
 
 wire_struct! {
     /// The daemon's counters, published on `<prefix>/status` (history 1) about once a second. All
-    /// counters count since the daemon started. 216 bytes, alignment 8.
+    /// counters count since the daemon started. 224 bytes, alignment 8.
     #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-    #[type_name("orr::Status.v1")]
+    #[type_name("orr::Status.v2")]
     pub struct Status {
         /// Time of publication: ns since the Unix epoch, `CLOCK_REALTIME`, the daemon's clock.
         pub stamp_ns: i64,
@@ -82,6 +82,9 @@ wire_struct! {
         pub ticks: u64,
         /// Ticks that started late because the previous one overran its period.
         pub tick_overruns: u64,
+        /// Live-view frames (field and scene, referents, status) dropped because the daemon's Foxglove server
+        /// (`run --foxglove`) did not keep up; 0 without it.
+        pub live_dropped: u64,
     }
 }
 

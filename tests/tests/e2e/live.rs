@@ -187,9 +187,11 @@ fn a_client_that_never_reads_does_not_stop_the_ticks() {
     assert!(stalled.wait().expect("the stalled client").success());
     let ticks = after.ticks - before.ticks;
     eprintln!(
-        "during {:.0} s with a client that reads nothing: {ticks} ticks, {} overruns",
+        "during {:.0} s with a client that reads nothing: {ticks} ticks, {} overruns, {} live frames dropped by the \
+         daemon (the SDK's per-client drops are not counted)",
         secs - 2.0,
-        after.tick_overruns - before.tick_overruns
+        after.tick_overruns - before.tick_overruns,
+        after.live_dropped
     );
     // Two cores shared with the other tests: only a gross stall fails (as in load.rs); the numbers are printed.
     assert!(ticks as f64 >= 0.5 * 10.0 * (secs - 2.0), "{ticks} ticks in {} s", secs - 2.0);

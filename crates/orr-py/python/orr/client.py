@@ -183,7 +183,7 @@ def status_dict(status: msgs.Status) -> Dict[str, Any]:
     """The counters of a ``msgs.Status`` as a dict, the same keys as the recording's ``/orr/status``:
     ``stamp_ns``, ``uptime_ns``, ``received_cues``, ``received_objects``, ``accepted_cues``,
     ``accepted_objects``, ``rejected_total``, ``rejected_by_reason`` (a dict by reason name, e.g.
-    ``"non_finite"``), ``referents_published``, ``fields_published``, ``ticks``, ``tick_overruns``."""
+    ``"non_finite"``), ``referents_published``, ``fields_published``, ``ticks``, ``tick_overruns``, ``live_dropped``."""
     return {
         "stamp_ns": int(status.stamp_ns),
         "uptime_ns": int(status.uptime_ns),
@@ -197,6 +197,7 @@ def status_dict(status: msgs.Status) -> Dict[str, Any]:
         "fields_published": int(status.fields_published),
         "ticks": int(status.ticks),
         "tick_overruns": int(status.tick_overruns),
+        "live_dropped": int(status.live_dropped),
     }
 
 

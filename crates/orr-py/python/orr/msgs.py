@@ -736,7 +736,7 @@ class FieldInfo(ctypes.Structure):
 
 class Status(ctypes.Structure):
     """The daemon's counters, published on ``<prefix>/status`` (history 1) about once a second. All
-    counters count since the daemon started. 216 bytes, alignment 8.
+    counters count since the daemon started. 224 bytes, alignment 8.
 
     Fields (byte offset, type):
 
@@ -756,6 +756,8 @@ class Status(ctypes.Structure):
     - ``ticks`` (200, u64): Recogniser ticks run.
     - ``tick_overruns`` (208, u64): Ticks that started late because the previous one overran its
       period.
+    - ``live_dropped`` (216, u64): Live-view frames (field and scene, referents, status) dropped
+      because the daemon's Foxglove server (``run --foxglove``) did not keep up; 0 without it.
     """
 
     _fields_ = [
@@ -771,6 +773,7 @@ class Status(ctypes.Structure):
         ("fields_published", ctypes.c_uint64),
         ("ticks", ctypes.c_uint64),
         ("tick_overruns", ctypes.c_uint64),
+        ("live_dropped", ctypes.c_uint64),
     ]
 
     stamp_ns: int
@@ -784,11 +787,12 @@ class Status(ctypes.Structure):
     fields_published: int
     ticks: int
     tick_overruns: int
+    live_dropped: int
 
     @staticmethod
     def type_name() -> str:
         """The iceoryx2 type name, the same as the Rust ``#[type_name]``."""
-        return "orr::Status.v1"
+        return "orr::Status.v2"
 
     def rejected(self, reason: Union[str, int]) -> int:
         """Messages rejected for ``reason``: a name like ``"non_finite"`` or a RejectReason.
@@ -883,7 +887,7 @@ STATUS_SETTINGS = PubSubSettings(
     subscriber_max_buffer_size=4,
     history_size=1,
 )
-"""``<prefix>/status``: payload ``orr::Status.v1``."""
+"""``<prefix>/status``: payload ``orr::Status.v2``."""
 INPUT_EVENT_SETTINGS = EventSettings(max_notifiers=16, max_listeners=16, max_nodes=36)
 """The event services paired with ``<prefix>/cues`` and ``<prefix>/objects``."""
 
