@@ -60,7 +60,16 @@ fn sigterm_leaves_a_valid_mcap_file() {
     let topics: Vec<&str> = counts.keys().map(String::as_str).collect();
     assert_eq!(
         topics,
-        ["/orr/cues", "/orr/field", "/orr/objects", "/orr/referents", "/orr/scene", "/orr/status", "/orr/ticks"]
+        [
+            "/orr/config",
+            "/orr/cues",
+            "/orr/field",
+            "/orr/objects",
+            "/orr/referents",
+            "/orr/scene",
+            "/orr/status",
+            "/orr/ticks"
+        ]
     );
     assert_eq!(schemas["/orr/field"], "foxglove.Grid");
     assert_eq!(schemas["/orr/scene"], "foxglove.SceneUpdate");

@@ -4,4 +4,5 @@
 mod config;
 mod geometry;
 mod maps;
+mod reconfigure;
 mod scenarios;
