@@ -26,8 +26,9 @@ import sys
 from typing import Any, Callable, Dict, List, Optional
 
 import websockets
+from websockets.typing import Subprotocol
 
-SUBPROTOCOL = "foxglove.sdk.v1"
+SUBPROTOCOL = Subprotocol("foxglove.sdk.v1")
 TIMEOUT_SECS = 20.0
 
 
