@@ -273,3 +273,28 @@ pub fn refuse(change: &mut Change, config: &Config) {
         responder.respond(named(config, &names));
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use clap::Parser as _;
+
+    use crate::cli::{Cli, Command};
+
+    fn foxglove(args: &[&str]) -> Result<Option<std::net::SocketAddr>, String> {
+        let cli = Cli::try_parse_from([&["orr-daemon", "run"], args].concat()).map_err(|e| e.to_string())?;
+        match cli.command {
+            Command::Run(run) => Ok(run.foxglove),
+            other => Err(format!("{other:?}")),
+        }
+    }
+
+    #[test]
+    fn the_flag_is_off_unless_given_and_bare_means_loopback_8765() {
+        assert_eq!(foxglove(&[]), Ok(None));
+        assert_eq!(foxglove(&["--foxglove"]), Ok(Some(super::DEFAULT_ADDR.parse().unwrap())));
+        assert_eq!(foxglove(&["--foxglove", "--record", "x.mcap"]), Ok(Some("127.0.0.1:8765".parse().unwrap())));
+        assert_eq!(foxglove(&["--foxglove", "0.0.0.0:9000"]), Ok(Some("0.0.0.0:9000".parse().unwrap())));
+        let e = foxglove(&["--foxglove", "localhost"]).unwrap_err();
+        assert!(e.contains("localhost") && e.contains("--foxglove"), "{e}");
+    }
+}
