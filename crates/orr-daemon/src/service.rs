@@ -539,6 +539,13 @@ impl<'p> Service<'p> {
     /// Applies one checked config change between two ticks: the recogniser takes it, the log and the recording
     /// say so, and the Foxglove clients hear of it.
     fn apply(&mut self, change: &mut Change) {
+        if change.changed.is_empty() {
+            // The same values again (a file re-read unchanged, a set to the value in force): nothing to apply.
+            if let Some(live) = &self.tuning.live {
+                live.announce(change);
+            }
+            return;
+        }
         if let Err(e) = self.pipeline.reconfigure(&change.config.recognizer) {
             // It was checked against the same config when it was accepted, so this is not expected.
             tracing::error!(source = change.source.name(), "config change not applied: {e}");

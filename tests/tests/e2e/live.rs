@@ -113,6 +113,9 @@ fn a_foxglove_client_tunes_the_recogniser_live_and_the_recording_replays_bit_for
     wait_log(&daemon, "SIGHUP: config re-read", 1);
     wait_log(&daemon, "source=\"sighup\"", 1);
     peer.drive_until(Duration::from_secs(1), point_at_right, |_| false);
+    // The same file again: nothing changes, so nothing is applied or recorded.
+    hang_up(&daemon);
+    wait_log(&daemon, "SIGHUP: config re-read", 2);
 
     // A bad file changes nothing, and the service goes on.
     std::fs::write(&config, "[daemon]\nfield_rate_hz = 10.0\n[recognizer.field]\ntau_secs = -1.0\n").expect("config");
@@ -141,6 +144,7 @@ fn a_foxglove_client_tunes_the_recogniser_live_and_the_recording_replays_bit_for
     let (ok, _) = peer.drive_until(TIMEOUT, point_at_right, |r| r.state == STATE_RECOGNIZED);
     assert!(ok, "the service stopped recognising after the refused reloads:\n{}", daemon.log_text());
     assert!(daemon.terminate().success(), "{}", daemon.log_text());
+    // The live set and the first reload; not the unchanged reload nor the refused ones.
     assert_eq!(daemon.log_text().matches("config changed").count(), 2, "{}", daemon.log_text());
 
     // The recording holds both changes where they were applied; a replay that ignored them would not match
