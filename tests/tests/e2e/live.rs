@@ -169,36 +169,49 @@ fn a_client_that_never_reads_does_not_stop_the_ticks() {
     let dir = tmp_dir().join(&prefix);
     std::fs::create_dir_all(&dir).expect("temp dir");
     let config = dir.join("orr.toml");
-    std::fs::write(&config, "[daemon]\nfield_rate_hz = 10.0\nstatus_rate_hz = 10.0\n").expect("config");
+    // A 100 x 200 field (1 cm cells) at the tick rate: about 1 MB/s of grids, so that the stalled client's
+    // socket buffers and then its backlog in the server fill within seconds.
+    std::fs::write(
+        &config,
+        "[daemon]\nfield_rate_hz = 10.0\nstatus_rate_hz = 10.0\n[recognizer.table]\ncell_size_m = 0.01\n",
+    )
+    .expect("config");
     let peer = Peer::new(&prefix);
     let mut daemon =
         Daemon::start(&prefix, &["--config", config.to_str().expect("utf-8"), "--foxglove", "127.0.0.1:0"], &tmp_dir());
     peer.wait_ready(&daemon);
     let port = live_port(&daemon);
     peer.send_objects(three_objects(now_ns()));
-    let secs = 8.0;
     let mut stalled = Command::new(&python)
         .arg(workspace_root().join("tests/python/foxglove_client.py"))
-        .args(["stall", &port, &secs.to_string()])
+        .args(["stall", &port, "120"])
         .stdout(std::process::Stdio::null())
         .spawn()
         .expect("starting the stalled client");
     wait_log(&daemon, "Registered client", 1);
     let before = peer.wait_status(TIMEOUT, |_| true).expect("a status");
-    // The person keeps pointing while the client hangs: the ticks go on at their rate.
-    peer.drive_until(Duration::from_secs_f64(secs - 2.0), point_at_right, |_| false);
+    let started = Instant::now();
+    // The person keeps pointing while the client hangs, until the server's backlog for the client is full and
+    // it drops the client's oldest messages (the SDK logs that): the ticks go on at their rate throughout.
+    let deadline = started + 3 * TIMEOUT;
+    while !daemon.log_text().contains("outbox for client") {
+        assert!(Instant::now() < deadline, "the stalled client's backlog never filled:\n{}", daemon.log_text());
+        peer.drive_until(Duration::from_millis(500), point_at_right, |_| false);
+    }
+    peer.drive_until(Duration::from_secs(1), point_at_right, |_| false);
+    let secs = started.elapsed().as_secs_f64();
     let after = peer.wait_status(TIMEOUT, |_| true).expect("a status");
-    assert!(stalled.wait().expect("the stalled client").success());
+    let _ = stalled.kill();
+    let _ = stalled.wait();
     let ticks = after.ticks - before.ticks;
     eprintln!(
-        "during {:.0} s with a client that reads nothing: {ticks} ticks, {} overruns, {} live frames dropped by the \
-         daemon (the SDK's per-client drops are not counted)",
-        secs - 2.0,
+        "during {secs:.1} s with a client that reads nothing (its backlog full and dropping): {ticks} ticks, {} \
+         overruns, {} live frames dropped by the daemon (the SDK's per-client drops are not counted)",
         after.tick_overruns - before.tick_overruns,
         after.live_dropped
     );
     // Two cores shared with the other tests: only a gross stall fails (as in load.rs); the numbers are printed.
-    assert!(ticks as f64 >= 0.5 * 10.0 * (secs - 2.0), "{ticks} ticks in {} s", secs - 2.0);
+    assert!(ticks as f64 >= 0.5 * 10.0 * (secs - 1.0), "{ticks} ticks in {secs:.1} s");
     // The server still answers a new client after the stalled one.
     let stdout = assert_ok(&client(&python, &["get", &port, "recognizer.field.h"]), &daemon);
     assert!(stdout.contains("-0.05"), "{stdout}");
