@@ -9,6 +9,9 @@ Usage:
       0.02 and waits for each refusal (an error status naming the key); checks that neither changed.
   python foxglove_client.py get PORT NAME...
       Prints the values of the parameters as one JSON object.
+  python foxglove_client.py watch PORT NAME VALUE
+      Subscribes to updates of the parameter NAME, prints "ready", and waits for an update to VALUE (a JSON
+      value): another client's set, or a SIGHUP reload.
   python foxglove_client.py stall PORT SECS
       Subscribes to every channel with a tiny receive buffer and then reads nothing for SECS seconds.
 
@@ -199,6 +202,24 @@ async def get(port: int, names: List[str]) -> None:
         print(json.dumps(await Client(ws).get_parameters(names)))
 
 
+async def watch(port: int, name: str, value: Any) -> None:
+    """Waits for an update of ``name`` to ``value``."""
+    async with websockets.connect(f"ws://127.0.0.1:{port}", subprotocols=[SUBPROTOCOL], max_size=None) as ws:
+        c = Client(ws)
+        await c.send("subscribeParameterUpdates", parameterNames=[name])
+        # A get after the subscription: once it is answered, the subscription is in place.
+        await c.get_parameters([name])
+        print("ready", flush=True)
+        await c.receive(
+            lambda m: m
+            if isinstance(m, dict) and m.get("op") == "parameterValues" and "id" not in m
+            and any(p["name"] == name and p.get("value") == value for p in m["parameters"])
+            else None,
+            f"an update of {name} to {value}",
+        )
+        print(f"ok: {name} updated to {value}")
+
+
 async def stall(port: int, secs: float) -> None:
     """Subscribes to everything, then reads nothing for ``secs``."""
     sock = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
@@ -225,6 +246,8 @@ def main(argv: List[str]) -> int:
             asyncio.run(check(int(argv[1]), int(argv[2]), int(argv[3])))
         elif len(argv) >= 2 and argv[0] == "get":
             asyncio.run(get(int(argv[1]), argv[2:]))
+        elif len(argv) == 4 and argv[0] == "watch":
+            asyncio.run(watch(int(argv[1]), argv[2], json.loads(argv[3])))
         elif len(argv) == 3 and argv[0] == "stall":
             asyncio.run(stall(int(argv[1]), float(argv[2])))
         else:

@@ -106,12 +106,24 @@ fn a_foxglove_client_tunes_the_recogniser_live_and_the_recording_replays_bit_for
     assert!(log.contains("source=\"foxglove\"") && log.contains("recognizer.field.h"), "{log}");
     peer.drive_until(Duration::from_secs(1), point_at_right, |_| false);
 
-    // SIGHUP re-reads the file: its values replace the live set (h back to the file's, the default).
+    // SIGHUP re-reads the file: its values replace the live set (h back to the file's, the default), and a
+    // client subscribed to a parameter sees the change.
+    let mut watcher = Command::new(&python)
+        .arg(workspace_root().join("tests/python/foxglove_client.py"))
+        .args(["watch", &port, "recognizer.recognition.n_consecutive", "5"])
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .expect("starting the watching client");
+    let mut ready = String::new();
+    std::io::BufRead::read_line(&mut std::io::BufReader::new(watcher.stdout.as_mut().expect("stdout")), &mut ready)
+        .expect("the watcher's first line");
+    assert_eq!(ready.trim(), "ready");
     std::fs::write(&config, "[daemon]\nfield_rate_hz = 10.0\n[recognizer.recognition]\nn_consecutive = 5\n")
         .expect("config");
     hang_up(&daemon);
     wait_log(&daemon, "SIGHUP: config re-read", 1);
     wait_log(&daemon, "source=\"sighup\"", 1);
+    assert!(watcher.wait().expect("the watcher").success(), "the subscribed client saw no update");
     peer.drive_until(Duration::from_secs(1), point_at_right, |_| false);
     // The same file again: nothing changes, so nothing is applied or recorded.
     hang_up(&daemon);
