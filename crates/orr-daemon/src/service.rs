@@ -553,7 +553,13 @@ impl<'p> Service<'p> {
             crate::live::refuse(change, &running);
             return;
         }
-        tracing::info!(source = change.source.name(), changed = ?change.changed, "config changed");
+        let values = crate::reconfigure::leaves(&change.config);
+        let changed: Vec<String> = change
+            .changed
+            .iter()
+            .map(|k| format!("{k} = {}", values.get(k).map_or_else(String::new, |v| v.to_string())))
+            .collect();
+        tracing::info!(source = change.source.name(), ?changed, "config changed");
         let (config, changed, source) = (&change.config, &change.changed, change.source.name());
         record(&mut self.recorder, |rec| rec.config_change(realtime_ns(), config, changed, source));
         if let Some(live) = &self.tuning.live {
