@@ -30,4 +30,24 @@ if [ "$(cat "$stamp" 2>/dev/null || true)" != "${pins[*]}" ]; then
     "$vpy" -m pip install --quiet --disable-pip-version-check "${pins[@]}"
     printf '%s' "${pins[*]}" >"$stamp"
 fi
+# Debian packages for the --preview test: apt-get runs only when one is missing.
+packages=(xvfb xauth imagemagick xdotool)
+missing=()
+for p in "${packages[@]}"; do
+    if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q '^install ok installed$'; then
+        missing+=("$p")
+    fi
+done
+if [ "${#missing[@]}" -gt 0 ]; then
+    if ! command -v apt-get >/dev/null; then
+        echo "perception-setup: missing ${missing[*]} and no apt-get: the --preview test will skip" >&2
+    else
+        sudo=()
+        if [ "$(id -u)" -ne 0 ]; then sudo=(sudo); fi
+        echo "perception-setup: installing ${missing[*]}"
+        export DEBIAN_FRONTEND=noninteractive
+        "${sudo[@]}" apt-get update -qq >/dev/null
+        "${sudo[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+    fi
+fi
 "$vpy" -c 'import mediapipe, cv2; print(f"perception-setup: mediapipe {mediapipe.__version__}, OpenCV {cv2.__version__}")'

@@ -13,6 +13,7 @@ Submodules, imported on first use:
   reads its referents, field and status (needs the ``iceoryx2`` wheel: the ``client`` extra).
 - ``orr.plot``: the field, objects and hit points as a matplotlib figure, and an animation of a
   recording (the ``plot`` extra).
+- ``orr.perception``: camera frames to pointing and gaze cues, and table calibration (the ``perception`` extra).
 
 Example::
 

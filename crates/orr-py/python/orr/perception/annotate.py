@@ -3,6 +3,9 @@
 from __future__ import annotations
 
 import math
+import os
+import subprocess
+import sys
 from pathlib import Path
 from typing import Any, Dict, Optional, Sequence, Tuple
 
@@ -15,7 +18,7 @@ from orr.perception._deps import PerceptionError, cv2
 from orr.perception.camera import Intrinsics
 from orr.perception.frontend import PersonCues
 
-__all__ = ["Annotator", "VideoSink"]
+__all__ = ["Annotator", "Preview", "VideoSink", "check_display"]
 
 # BGR colours.
 _POINTING = (0, 140, 255)
@@ -123,3 +126,46 @@ class VideoSink:
         if self._writer is not None:
             self._writer.release()
             self._writer = None
+
+
+def check_display() -> None:
+    """Raises ``PerceptionError`` naming the display problem if OpenCV cannot open a window here.
+
+    OpenCV's Qt backend aborts the whole process (no Python exception) when it cannot reach the display, so a
+    child process opens and closes a window first."""
+    headless = "use --annotate out.mp4 on a headless machine"
+    display = os.environ.get("DISPLAY")
+    if sys.platform.startswith("linux") and not display:
+        raise PerceptionError(f"--preview needs a display ($DISPLAY is not set); {headless}")
+    probe = "import cv2; cv2.namedWindow('orr.perception display check'); cv2.waitKey(1); cv2.destroyAllWindows()"
+    try:
+        child = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, timeout=60)
+    except subprocess.TimeoutExpired:
+        raise PerceptionError(f"--preview: opening a window on display {display!r} hung for 60 s; {headless}") from None
+    if child.returncode != 0:
+        lines = [ln.strip() for ln in child.stderr.splitlines() if ln.strip()]
+        reason = next((ln for ln in lines if "display" in ln.lower()), lines[-1] if lines else "no message")
+        raise PerceptionError(f"--preview cannot open a window on display {display!r} ({reason}); {headless}")
+
+
+class Preview:
+    """A window showing the annotated frames; ``q`` or Esc in it stops."""
+
+    def __init__(self, title: str) -> None:
+        self._title = title
+        self._shown = False
+
+    def show(self, bgr: npt.NDArray[np.uint8]) -> bool:
+        """Draws one frame; False once the user asked to stop."""
+        cv = cv2()
+        cv.imshow(self._title, bgr)
+        self._shown = True
+        return cv.waitKey(1) & 0xFF not in (27, ord("q"))
+
+    def close(self) -> None:
+        """Closes the window, if it was opened."""
+        if self._shown:
+            cv = cv2()
+            cv.destroyWindow(self._title)
+            cv.waitKey(1)  # lets the GUI backend process the close
+            self._shown = False

@@ -7,7 +7,6 @@ Exit codes: 0 ok, 1 runtime failure, 2 usage error or calibration markers missin
 from __future__ import annotations
 
 import argparse
-import os
 import sys
 import time
 from pathlib import Path
@@ -142,7 +141,7 @@ def _referent_changes(refs: Sequence[Any], current: Dict[int, Tuple[str, Optiona
 
 
 def _run(args: argparse.Namespace) -> int:
-    from orr.perception.annotate import Annotator, VideoSink
+    from orr.perception.annotate import Annotator, Preview, VideoSink, check_display
     from orr.perception.frontend import FrontEnd
     from orr.perception.sinks import DaemonSink, RecognizerSink, wall_clock_pacer
     from orr.perception.sources import DepthFolder
@@ -151,10 +150,12 @@ def _run(args: argparse.Namespace) -> int:
         raise UsageError("--config sets the in-process recogniser: use it with --in-process (the daemon has its own)")
     if args.max_frames is not None and args.max_frames < 1:
         raise UsageError(f"--max-frames must be >= 1, got {args.max_frames}")
-    if args.preview and not os.environ.get("DISPLAY") and sys.platform.startswith("linux"):
-        raise UsageError(
-            "--preview needs a display ($DISPLAY is not set); use --annotate out.mp4 on a headless machine"
-        )
+    if args.preview:
+        cv2()  # without the extra, its own error (exit 1) before the display check
+        try:
+            check_display()
+        except PerceptionError as e:
+            raise UsageError(str(e)) from None
     depth = DepthFolder(Path(args.depth)) if args.depth else None
     frames = _frames(args)
     first = next(frames, None)
@@ -181,6 +182,7 @@ def _run(args: argparse.Namespace) -> int:
     pace = wall_clock_pacer() if (not args.in_process and args.camera is None and args.realtime) else None
     annotator = Annotator(camera, table_from_camera) if (args.annotate or args.preview) else None
     video = VideoSink(Path(args.annotate), 1e9 / max(1, _frame_period_ns(args))) if args.annotate else None
+    preview = Preview(PROG) if args.preview else None
     referents: Dict[int, Tuple[str, Optional[int]]] = {}
     n_frames = n_people = n_pointing = n_gaze = 0
     start = time.monotonic()  # reset once MediaPipe has started
@@ -216,11 +218,11 @@ def _run(args: argparse.Namespace) -> int:
                     img = annotator.draw(frame.bgr, people, objects, referents)
                     if video is not None:
                         video.write(img)
-                    if args.preview:
-                        cv2().imshow(PROG, img)
-                        if cv2().waitKey(1) & 0xFF in (27, ord("q")):
-                            break
+                    if preview is not None and not preview.show(img):
+                        break
     finally:
+        if preview is not None:
+            preview.close()
         sink.close()
         if video is not None:
             video.close()
