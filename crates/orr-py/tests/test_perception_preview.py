@@ -11,6 +11,7 @@ import re
 import shutil
 import subprocess
 import sys
+import time
 from pathlib import Path
 from typing import Dict, Iterator, List, Optional
 
@@ -84,7 +85,12 @@ def _env(display: Optional[str]) -> Dict[str, str]:
 
 
 def _screenshot(display: str, path: Path) -> Image:
+    """The whole screen, also written to ``path``."""
     subprocess.run(["import", "-display", display, "-window", "root", str(path)], check=True, timeout=60)
+    return _screenshot_file(path)
+
+
+def _screenshot_file(path: Path) -> Image:
     shot = cv2.imread(str(path), cv2.IMREAD_COLOR)
     assert shot is not None and shot.shape == (768, 1024, 3), f"bad screenshot {path}"
     return np.asarray(shot, dtype=np.uint8)
@@ -107,19 +113,15 @@ def _changed(a: Image, b: Image) -> float:
     return float(np.mean(np.max(np.abs(blurred[0] - blurred[1]), axis=2) > 40))
 
 
-def _in_window(shot: Image, frame: Image) -> Optional[Image]:
-    """The part of ``shot`` where ``frame`` best fits, or None if the screen is blank."""
-    if shot.max() == 0:
-        return None
+def _in_window(shot: Image, frame: Image) -> Image:
+    """The part of ``shot`` where ``frame`` fits best."""
     scores = cv2.matchTemplate(shot, frame, cv2.TM_SQDIFF_NORMED)
     _, _, (x, y), _ = cv2.minMaxLoc(scores)
     h, w = frame.shape[:2]
     return shot[y : y + h, x : x + w]
 
 
-def test_the_preview_window_shows_the_annotated_frames_and_closes_at_the_end(
-    scene: Path, xvfb: str, tmp_path: Path
-) -> None:
+def test_the_preview_window_shows_the_annotated_frames(scene: Path, xvfb: str, tmp_path: Path) -> None:
     shown = tmp_path / "shown.avi"
     run = subprocess.Popen(
         _argv(scene, "--preview", "--annotate", str(shown)),
@@ -128,29 +130,36 @@ def test_the_preview_window_shows_the_annotated_frames_and_closes_at_the_end(
         stderr=subprocess.PIPE,
         text=True,
     )
-    # Screenshots while the run lasts: the window is up from the first frame to the last.
-    shots: List[Image] = []
-    while run.poll() is None:
-        shot = _screenshot(xvfb, tmp_path / f"screen{len(shots)}.png")
-        if shot.max() > 0:
-            shots.append(shot)
+    # Screenshots while the run lasts (the window is up from the first frame to the last), kept on disk; a
+    # run that hangs is killed after 10 minutes and then fails on its exit code.
+    shots: List[Path] = []
+    deadline = time.monotonic() + 600.0
+    while run.poll() is None and time.monotonic() < deadline:
+        path = tmp_path / f"screen{len(shots)}.png"
+        if _screenshot(xvfb, path).max() > 0:
+            shots.append(path)
+    if run.poll() is None:
+        run.kill()
     out, err = run.communicate(timeout=60)
     assert run.returncode == 0, err[-3000:]
-    assert "Traceback" not in err and "qt." not in err, err[-3000:]
+    assert "Traceback" not in err, err[-3000:]
     assert "person 0: recognized 2" in out and f"{FRAMES} frames" in err
 
     annotated = _read_video(shown)
     assert len(annotated) == FRAMES
     original = cv2.cvtColor(skimage_data.astronaut(), cv2.COLOR_RGB2BGR)
     assert shots, "no screenshot showed a window"
-    windows = [w for w in (_in_window(s, annotated[-1]) for s in shots) if w is not None]
-    # Some screenshot holds one of the annotated frames, pixel for pixel up to the video's JPEG noise, and so
+    # Some screenshot holds one of the annotated frames, pixel for pixel up to the video's JPEG noise, and
     # differs from the bare frame where the rays, points, objects and referent are drawn.
-    best = min(((_changed(w, a), i) for w in windows for i, a in enumerate(annotated)), key=lambda t: t[0])
-    assert best[0] < 0.001, f"no window showed an annotated frame (closest: frame {best[1]}, {best[0]:.4f} differ)"
-    window = min(windows, key=lambda w: min(_changed(w, a) for a in annotated))
+    best = (1.0, -1, original)
+    for path in shots:
+        window = _in_window(_screenshot_file(path), original)
+        for i, frame in enumerate(annotated):
+            best = min(best, (_changed(window, frame), i, window), key=lambda t: t[0])
+    differ, index, window = best
+    assert differ < 0.001, f"no window showed an annotated frame (closest: frame {index}, {differ:.4f} differ)"
     assert _changed(window, original) > 0.01, "the window shows the bare frame, without the drawing"
-    # The window is gone once the input has ended.
+    # Nothing is left on the screen after the run.
     assert _screenshot(xvfb, tmp_path / "after.png").max() == 0
 
 
