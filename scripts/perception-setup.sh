@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
 # Installs the `perception` extra of crates/orr-py (MediaPipe, OpenCV) into the test venv (.venv, made by
-# scripts/py-setup.sh), plus scikit-image, whose wheel ships the astronaut photograph the pose tests use.
+# scripts/py-setup.sh), plus scikit-image, whose wheel ships the astronaut photograph the pose tests use; and,
+# from Debian, Xvfb (xvfb, xauth for xvfb-run), ImageMagick (`import -window root`) and xdotool, with which
+# tests/test_perception_preview.py runs `run --preview` on a virtual screen, takes screenshots of its window
+# and presses q. apt-get runs only when one of them is missing; without apt-get it says so and those tests skip.
 #
 # mediapipe 0.10.21 has wheels for CPython 3.9-3.12 only: on another Python this prints why and exits 0,
 # and the perception tests skip with the same reason. Idempotent: installs only when the pins change.
@@ -40,7 +43,7 @@ for p in "${packages[@]}"; do
 done
 if [ "${#missing[@]}" -gt 0 ]; then
     if ! command -v apt-get >/dev/null; then
-        echo "perception-setup: missing ${missing[*]} and no apt-get: the --preview test will skip" >&2
+        echo "perception-setup: missing ${missing[*]} and no apt-get: the --preview tests will skip" >&2
     else
         sudo=()
         if [ "$(id -u)" -ne 0 ]; then sudo=(sudo); fi
