@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
 # Installs the `perception` extra of crates/orr-py (MediaPipe, OpenCV) into the test venv (.venv, made by
-# scripts/py-setup.sh), plus scikit-image, whose wheel ships the astronaut photograph the pose tests use.
+# scripts/py-setup.sh), plus scikit-image, whose wheel ships the astronaut photograph the pose tests use; and,
+# from Debian, Xvfb (xvfb, xauth for xvfb-run), ImageMagick (`import -window root`) and xdotool, with which
+# tests/test_perception_preview.py runs `run --preview` on a virtual screen, takes screenshots of its window
+# and presses q. apt-get runs only when one of them is missing; without apt-get it says so and those tests skip.
 #
 # mediapipe 0.10.21 has wheels for CPython 3.9-3.12 only: on another Python this prints why and exits 0,
 # and the perception tests skip with the same reason. Idempotent: installs only when the pins change.
@@ -29,5 +32,25 @@ if [ "$(cat "$stamp" 2>/dev/null || true)" != "${pins[*]}" ]; then
     echo "perception-setup: installing ${pins[*]}"
     "$vpy" -m pip install --quiet --disable-pip-version-check "${pins[@]}"
     printf '%s' "${pins[*]}" >"$stamp"
+fi
+# Debian packages for the --preview test: apt-get runs only when one is missing.
+packages=(xvfb xauth imagemagick xdotool)
+missing=()
+for p in "${packages[@]}"; do
+    if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q '^install ok installed$'; then
+        missing+=("$p")
+    fi
+done
+if [ "${#missing[@]}" -gt 0 ]; then
+    if ! command -v apt-get >/dev/null; then
+        echo "perception-setup: missing ${missing[*]} and no apt-get: the --preview tests will skip" >&2
+    else
+        sudo=()
+        if [ "$(id -u)" -ne 0 ]; then sudo=(sudo); fi
+        echo "perception-setup: installing ${missing[*]}"
+        export DEBIAN_FRONTEND=noninteractive
+        "${sudo[@]}" apt-get update -qq >/dev/null
+        "${sudo[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+    fi
 fi
 "$vpy" -c 'import mediapipe, cv2; print(f"perception-setup: mediapipe {mediapipe.__version__}, OpenCV {cv2.__version__}")'
