@@ -1,6 +1,6 @@
 //! The recogniser's configuration: data with defaults (the paper preset), parsed from TOML and validated.
 
-use dnf_core::{Border, DEFAULT_CUTOFF, Engine, FieldParams, Grid, KernelSpec};
+use dnf_core::{Border, DEFAULT_CUTOFF, DnfError, Engine, FieldParams, Grid, Kernel, KernelSpec};
 use serde::{Deserialize, Serialize};
 
 use crate::RigidTransform;
@@ -19,6 +19,14 @@ pub enum ConfigError {
         key: String,
         /// What is wrong, e.g. `must be finite and > 0 s, got -1`.
         reason: String,
+    },
+    /// The field library refused a part of the config (the table's grid, the kernel, the field).
+    #[error("{key} {source}")]
+    Rejected {
+        /// Dotted key of the part, e.g. `recognizer.kernel`.
+        key: String,
+        /// The field library's error, with its values.
+        source: DnfError,
     },
 }
 
@@ -68,6 +76,11 @@ pub struct ModalityConfig {
     /// Angular noise of the source (1 sigma), radians; used by [`VarianceMode::Derived`].
     #[serde(default)]
     pub angular_sigma_rad: f64,
+    /// Head-undershoot compensation (beyond the paper): a ray's yaw and pitch away from the direction to
+    /// `rest_target_m` are multiplied by this gain (>= 1; 1 = off, the paper), see
+    /// [`crate::compensate_undershoot`]. For head-pose gaze: heads make only part of a gaze shift.
+    #[serde(default = "one")]
+    pub undershoot_gain: f64,
 }
 
 fn one() -> f64 {
@@ -131,11 +144,27 @@ pub struct RecognitionConfig {
     pub association_radius_m: f64,
     /// Temperature of the softmax over the field (Eq. 7) used for confidence and ambiguity, activation units.
     pub softmax_temperature: f64,
+    /// A candidate is recognised only while its ambiguity (the runner-up's softmax mass over its own) is at most
+    /// this, in [0, 1]; 1 = always (the paper). Beyond the paper: wait while the peak is not clear of the
+    /// runner-up.
+    pub max_ambiguity: f64,
+    /// The referent asks "this one or that one?" ([`crate::Referent::clarify`]) when the ambiguity has stayed at
+    /// or above this, in [0, 1], ...
+    pub clarify_ambiguity: f64,
+    /// ... for this long between the same two objects, seconds of field time (0 = never ask, the paper).
+    pub clarify_secs: f64,
 }
 
 impl Default for RecognitionConfig {
     fn default() -> Self {
-        Self { n_consecutive: 3, association_radius_m: 0.1, softmax_temperature: 0.1 }
+        Self {
+            n_consecutive: 3,
+            association_radius_m: 0.1,
+            softmax_temperature: 0.1,
+            max_ambiguity: 1.0,
+            clarify_ambiguity: 0.5,
+            clarify_secs: 0.0,
+        }
     }
 }
 
@@ -175,6 +204,9 @@ pub struct RecognizerConfig {
     pub recognition: RecognitionConfig,
     /// Maps rays given in the camera frame into the table frame.
     pub table_from_camera: RigidTransform,
+    /// Where the person looks at rest, table frame, metres: the robot's face. Used by a modality's
+    /// `undershoot_gain`; the default is the paper's set-up as orr-sim lays it out (the robot across the table).
+    pub rest_target_m: [f64; 3],
 }
 
 impl Default for RecognizerConfig {
@@ -210,6 +242,7 @@ impl RecognizerConfig {
                     weight: 1.0,
                     variance_mode: VarianceMode::Fixed,
                     angular_sigma_rad: 0.14,
+                    undershoot_gain: 1.0,
                 },
                 ModalityConfig {
                     name: "pointing".into(),
@@ -217,12 +250,14 @@ impl RecognizerConfig {
                     weight: 1.0,
                     variance_mode: VarianceMode::Fixed,
                     angular_sigma_rad: 0.26,
+                    undershoot_gain: 1.0,
                 },
             ],
             objects: ObjectMapConfig::default(),
             attention: AttentionConfig::default(),
             recognition: RecognitionConfig::default(),
             table_from_camera: RigidTransform::default(),
+            rest_target_m: [1.0, 1.25, 0.40],
         }
     }
 
@@ -253,9 +288,17 @@ impl RecognizerConfig {
     /// Checks every rule; the error names the first key that breaks one.
     ///
     /// # Errors
-    /// [`ConfigError::Invalid`] with the dotted key and the reason.
+    /// [`ConfigError::Invalid`] with the dotted key and the reason, [`ConfigError::Rejected`] with the field
+    /// library's error.
     pub fn validate(&self) -> Result<(), ConfigError> {
-        let bad = |key: &str, reason: String| Err(ConfigError::Invalid { key: format!("recognizer.{key}"), reason });
+        self.checked().map(|_| ())
+    }
+
+    /// [`RecognizerConfig::validate`], returning the grid and the kernel it built on the way (built once).
+    pub(crate) fn checked(&self) -> Result<(Grid, Kernel), ConfigError> {
+        fn bad<T>(key: &str, reason: String) -> Result<T, ConfigError> {
+            Err(ConfigError::Invalid { key: format!("recognizer.{key}"), reason })
+        }
         let positive = |key: &str, v: f64, unit: &str| {
             if v.is_finite() && v > 0.0 { Ok(()) } else { bad(key, format!("must be finite and > 0{unit}, got {v}")) }
         };
@@ -268,17 +311,12 @@ impl RecognizerConfig {
         if self.max_persons == 0 || self.max_persons > 1024 {
             return bad("max_persons", format!("must be in 1..=1024, got {}", self.max_persons));
         }
-        self.grid().map_err(|e| ConfigError::Invalid { key: "recognizer.table".into(), reason: e.to_string() })?;
-        self.field.validate().map_err(|e| match e {
-            dnf_core::DnfError::InvalidParameter { name, rule, value } => ConfigError::Invalid {
-                key: format!("recognizer.field.{name}"),
-                reason: format!("must be {rule}, got {value}"),
-            },
-            other => ConfigError::Invalid { key: "recognizer.field".into(), reason: other.to_string() },
-        })?;
-        self.kernel
+        let grid = self.grid().map_err(|source| ConfigError::Rejected { key: "recognizer.table".into(), source })?;
+        self.field.validate().map_err(|source| ConfigError::Rejected { key: "recognizer.field".into(), source })?;
+        let kernel = self
+            .kernel
             .build(self.table.cell_size_m, self.kernel_cutoff)
-            .map_err(|e| ConfigError::Invalid { key: "recognizer.kernel".into(), reason: e.to_string() })?;
+            .map_err(|source| ConfigError::Rejected { key: "recognizer.kernel".into(), source })?;
         if self.modalities.is_empty() || self.modalities.len() > 255 {
             return bad("modalities", format!("must list 1 to 255 cue sources, got {}", self.modalities.len()));
         }
@@ -301,6 +339,9 @@ impl RecognizerConfig {
                     "must be > 0 rad when variance_mode = \"derived\", got 0".into(),
                 );
             }
+            if !(m.undershoot_gain.is_finite() && (1.0..=10.0).contains(&m.undershoot_gain)) {
+                return bad(&key("undershoot_gain"), format!("must be in [1, 10], got {}", m.undershoot_gain));
+            }
         }
         positive("objects.amplitude", self.objects.amplitude, "")?;
         if !(self.objects.blur_cells.is_finite() && self.objects.blur_cells >= 0.0) {
@@ -315,6 +356,20 @@ impl RecognizerConfig {
         }
         positive("recognition.association_radius_m", self.recognition.association_radius_m, " m")?;
         positive("recognition.softmax_temperature", self.recognition.softmax_temperature, "")?;
+        let unit = |key: &str, v: f64| {
+            if (0.0..=1.0).contains(&v) { Ok(()) } else { bad(key, format!("must be in [0, 1], got {v}")) }
+        };
+        unit("recognition.max_ambiguity", self.recognition.max_ambiguity)?;
+        unit("recognition.clarify_ambiguity", self.recognition.clarify_ambiguity)?;
+        if !(self.recognition.clarify_secs.is_finite() && self.recognition.clarify_secs >= 0.0) {
+            return bad(
+                "recognition.clarify_secs",
+                format!("must be finite and >= 0 s, got {}", self.recognition.clarify_secs),
+            );
+        }
+        if let Some(v) = self.rest_target_m.iter().find(|v| !v.is_finite()) {
+            return bad("rest_target_m", format!("must be finite, got {v}"));
+        }
         for (k, v) in
             self.table_from_camera.translation_m.iter().chain(&self.table_from_camera.rotation_rpy_rad).enumerate()
         {
@@ -322,7 +377,7 @@ impl RecognizerConfig {
                 return bad("table_from_camera", format!("component {k} must be finite, got {v}"));
             }
         }
-        Ok(())
+        Ok((grid, kernel))
     }
 
     /// The field's grid.

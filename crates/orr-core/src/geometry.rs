@@ -3,6 +3,8 @@
 //! The table frame: origin at one corner of the object placement area, x along its width, y along its depth,
 //! z up, the surface at z = 0; metres and radians throughout.
 
+use std::f64::consts::FRAC_PI_2;
+
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
 
@@ -152,4 +154,24 @@ pub fn derived_variance_m2(angular_sigma_rad: f64, hit: &Hit) -> f64 {
     let across = hit.distance_m * angular_sigma_rad;
     let along = across / hit.incidence_rad.sin().max(MIN_INCIDENCE_RAD);
     0.5 * (across * across + along * along)
+}
+
+/// Undoes a head's undershoot: heads turn only part of the way from where the person looks at rest toward what
+/// they look at (the eyes do the rest), so a head-pose ray falls between the two. With `rest_m` the point looked
+/// at at rest (the robot's face, table frame) and `gain` the inverse of that share, the ray's yaw and pitch away
+/// from the direction to `rest_m` (seen from the ray's origin) are multiplied by `gain`. `gain = 1` returns the
+/// ray unchanged. Yaw is measured about z from +y, pitch is the elevation; both are continuous for rays that
+/// look across the table (yaw within +-180 deg of +y without crossing -y).
+pub fn compensate_undershoot(ray: &Ray, rest_m: [f64; 3], gain: f64) -> Ray {
+    if gain == 1.0 {
+        return *ray;
+    }
+    let yaw_pitch = |d: Vector3<f64>| ((-d.x).atan2(d.y), d.z.atan2(d.x.hypot(d.y)));
+    let (rest_yaw, rest_pitch) = yaw_pitch(Point3::from(rest_m) - ray.origin);
+    let (yaw, pitch) = yaw_pitch(ray.direction);
+    let yaw = rest_yaw + gain * (yaw - rest_yaw);
+    let pitch = (rest_pitch + gain * (pitch - rest_pitch)).clamp(-FRAC_PI_2, FRAC_PI_2);
+    let (sy, cy) = yaw.sin_cos();
+    let (sp, cp) = pitch.sin_cos();
+    Ray { origin: ray.origin, direction: Vector3::new(-sy * cp, cy * cp, sp) }
 }

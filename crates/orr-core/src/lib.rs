@@ -37,8 +37,8 @@ pub use config::{
 };
 pub use error::{CueError, ObjectError, TimeError};
 pub use geometry::{
-    Hit, MIN_DIRECTION_NORM, MIN_INCIDENCE_RAD, Ray, RigidTransform, derived_variance_m2, gaze_ray_from_head_pose,
-    pointing_ray,
+    Hit, MIN_DIRECTION_NORM, MIN_INCIDENCE_RAD, Ray, RigidTransform, compensate_undershoot, derived_variance_m2,
+    gaze_ray_from_head_pose, pointing_ray,
 };
 pub use recognizer::{Cue, CueGeometry, Frame, Object, Recognizer, Referent, State};
 

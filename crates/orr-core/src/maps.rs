@@ -2,7 +2,7 @@
 
 use dnf_core::Grid;
 
-use crate::{Object, ObjectMapConfig};
+use crate::{AttentionConfig, Normalization, Object, ObjectMapConfig};
 
 /// The smallest variance a gesture map's Gaussian is computed with, m^2 (far below any real one).
 pub(crate) const MIN_VARIANCE_M2: f64 = 1e-300;
@@ -80,4 +80,45 @@ pub(crate) fn region(grid: &Grid, (x_m, y_m): (f64, f64), radius_m: f64) -> Vec<
         }
     }
     cells
+}
+
+/// The gesture map (Eq. 5) before its division by the total weight: the sum of `weight * Gaussian` over the
+/// cues `(x_m, y_m, variance_m2, weight)`, written into `into`; returns the total weight.
+pub(crate) fn gesture_map(
+    grid: &Grid,
+    cues: impl Iterator<Item = ((f64, f64), f64, f32)>,
+    scratch: (&mut [f32], &mut [f32]),
+    into: &mut [f32],
+) -> f32 {
+    into.fill(0.0);
+    let (gx, gy) = scratch;
+    let mut total_weight = 0.0_f32;
+    for (centre, variance_m2, weight) in cues {
+        add_gaussian(grid, centre, variance_m2, weight, (&mut *gx, &mut *gy), into);
+        total_weight += weight;
+    }
+    total_weight
+}
+
+/// The attention map (Eq. 6): `S = (G / total_weight) * S_env`, the gesture map (the weighted sum of the active
+/// modalities' Gaussians, Eq. 5) divided by the total weight times the object map, then scaled as `attention`
+/// says. Zero when `total_weight` is 0 (no active cue: no division by zero).
+pub(crate) fn attention_map(
+    gesture: &[f32],
+    total_weight: f32,
+    object_map: &[f32],
+    attention: &AttentionConfig,
+    into: &mut [f32],
+) {
+    let norm = if total_weight > 0.0 { 1.0 / total_weight } else { 0.0 };
+    let mut max_attention = 0.0_f32;
+    for ((s, &g), &o) in into.iter_mut().zip(gesture).zip(object_map) {
+        *s = g * norm * o;
+        max_attention = max_attention.max(*s);
+    }
+    if attention.normalization == Normalization::Divisive {
+        let c = attention.semi_saturation as f32;
+        let scale = (1.0 + c) / (max_attention + c);
+        into.iter_mut().for_each(|s| *s *= scale);
+    }
 }

@@ -6,8 +6,11 @@ use dnf_core::{Field, Grid, softmax};
 use nalgebra::Isometry3;
 
 use crate::geometry::derived_variance_m2;
-use crate::maps::{add_gaussian, object_map, region};
-use crate::{ConfigError, CueError, Normalization, ObjectError, Ray, RecognizerConfig, TimeError, VarianceMode};
+use crate::maps::{attention_map, gesture_map, object_map, region};
+use crate::{
+    ConfigError, CueError, ObjectError, Ray, RecognitionConfig, RecognizerConfig, TimeError, VarianceMode,
+    compensate_undershoot,
+};
 
 /// An object on the table.
 #[derive(Debug, Clone, PartialEq)]
@@ -166,6 +169,9 @@ pub struct Referent {
     pub ambiguity: f32,
     /// The runner-up object, if any.
     pub runner_up_id: Option<u32>,
+    /// "This one or that one?": the candidate and the runner-up, once they have stayed close in evidence
+    /// (`recognition.clarify_ambiguity`) for `recognition.clarify_secs`; `None` otherwise or when that is off.
+    pub clarify: Option<[u32; 2]>,
     /// The most active unit's centre x, metres.
     pub peak_x_m: f64,
     /// The most active unit's centre y, metres.
@@ -193,6 +199,9 @@ struct Person {
     streak_ns: i64,
     recognized: Option<u32>,
     last_active_ns: i64,
+    /// The pair close in evidence at the last tick, and for how long (field time, nanoseconds).
+    close_pair: Option<(u32, u32)>,
+    close_ns: i64,
 }
 
 #[derive(Debug)]
@@ -230,16 +239,9 @@ impl Recognizer {
     /// # Errors
     /// [`ConfigError`] if the config breaks a rule.
     pub fn new(config: RecognizerConfig) -> Result<Self, ConfigError> {
-        config.validate()?;
-        let grid = config
-            .grid()
-            .map_err(|e| ConfigError::Invalid { key: "recognizer.table".into(), reason: e.to_string() })?;
-        let kernel = config
-            .kernel
-            .build(grid.cell_size_m, config.kernel_cutoff)
-            .map_err(|e| ConfigError::Invalid { key: "recognizer.kernel".into(), reason: e.to_string() })?;
+        let (grid, kernel) = config.checked()?;
         let blank = Field::new(grid, config.field, &kernel, config.border, config.engine)
-            .map_err(|e| ConfigError::Invalid { key: "recognizer.field".into(), reason: e.to_string() })?;
+            .map_err(|source| ConfigError::Rejected { key: "recognizer.field".into(), source })?;
         let n = grid.cells();
         Ok(Self {
             table_from_camera: config.table_from_camera.isometry(),
@@ -409,6 +411,7 @@ impl Recognizer {
                     Frame::Table => ray,
                     Frame::Camera => ray.transformed(&self.table_from_camera),
                 };
+                let ray = compensate_undershoot(&ray, self.config.rest_target_m, modality.undershoot_gain);
                 let hit = ray.hit_table()?;
                 let derived = (modality.variance_mode == VarianceMode::Derived)
                     .then(|| derived_variance_m2(modality.angular_sigma_rad, &hit).max(modality.variance_m2));
@@ -443,6 +446,8 @@ impl Recognizer {
                     streak_ns: 0,
                     recognized: None,
                     last_active_ns: cue.stamp_ns,
+                    close_pair: None,
+                    close_ns: 0,
                 },
             );
         }
@@ -514,103 +519,34 @@ impl Recognizer {
         self.tick = 0;
     }
 
+    /// One tick for every tracked person: expire stale cues, Eq. 5 and 6 (maps.rs), the field step, Eq. 7's
+    /// selection, the n-consecutive rule, the evidence (confidence, ambiguity, clarification), forgetting.
     fn advance(&mut self, now_ns: i64, dt_secs: f64) {
         self.now_ns = now_ns;
         self.tick += 1;
         self.referents.clear();
-        let timeout_ns = (self.config.cue_timeout_secs * 1e9).round() as i64;
-        let forget_ns = (self.config.person_forget_secs * 1e9).round() as i64;
-        let theta = self.config.field.theta as f32;
-        // At least 1 ns each, so a streak always grows and the division below is defined.
-        let tick_ns = ((self.config.dt_secs * 1e9).round() as i64).max(1);
-        let dt_ns = ((dt_secs * 1e9).round() as i64).max(1);
-        let temperature = self.config.recognition.softmax_temperature as f32;
+        let clock = TickClock::new(&self.config, dt_secs);
         let mut forgotten = Vec::new();
-        for (&person_id, p) in &mut self.persons {
-            // Gesture map (Eq. 5): weighted mean of the active modalities' Gaussians.
-            self.gesture.fill(0.0);
-            let mut total_weight = 0.0_f32;
-            for slot in &mut p.cues {
-                if slot.is_some_and(|c| now_ns.saturating_sub(c.stamp_ns) > timeout_ns) {
-                    *slot = None;
-                }
-                if let Some(c) = slot {
-                    add_gaussian(
-                        &self.grid,
-                        (c.x_m, c.y_m),
-                        c.variance_m2,
-                        c.weight,
-                        (&mut self.gx, &mut self.gy),
-                        &mut self.gesture,
-                    );
-                    total_weight += c.weight;
-                }
-            }
-            let active = total_weight > 0.0;
-            // Attention map (Eq. 6): gesture map times object map; zero without cues (no division by zero).
-            let norm = if active { 1.0 / total_weight } else { 0.0 };
-            let mut max_attention = 0.0_f32;
-            for ((s, &g), &o) in p.stimulus.iter_mut().zip(&self.gesture).zip(&self.object_map) {
-                *s = g * norm * o;
-                max_attention = max_attention.max(*s);
-            }
-            if self.config.attention.normalization == Normalization::Divisive {
-                let c = self.config.attention.semi_saturation as f32;
-                let scale = (1.0 + c) / (max_attention + c);
-                p.stimulus.iter_mut().for_each(|s| *s *= scale);
-            }
-            // A stimulus of the field's own size built from finite numbers cannot be refused.
-            let _ = p.field.step(&p.stimulus, dt_secs);
+        // Taken out for the tick, so that each person's steps can borrow the recogniser's maps and scratch.
+        let mut persons = std::mem::take(&mut self.persons);
+        for (&person_id, p) in &mut persons {
+            p.expire_cues(now_ns, clock.timeout_ns);
+            let active = self.stimulate(p, dt_secs);
             let peak = p.field.peak();
             if active {
                 p.last_active_ns = now_ns;
-            } else if now_ns.saturating_sub(p.last_active_ns) > forget_ns {
+            } else if now_ns.saturating_sub(p.last_active_ns) > clock.forget_ns {
                 forgotten.push(person_id);
             }
-            // Selection (Eq. 7): the most active unit names the nearest object within the association radius.
-            let candidate = if active && peak.u >= theta {
-                nearest(&self.objects, (peak.x_m, peak.y_m), self.config.recognition.association_radius_m)
-            } else {
-                None
-            };
-            // The streak is field time in configured ticks, rounded up: at a fixed rate it counts ticks; when the
-            // caller ticks on events (`step_for`), n selections still mean n ticks' worth of time, not n events.
-            p.streak_ns = match candidate {
-                None => 0,
-                Some(id) if p.candidate == Some(id) => p.streak_ns.saturating_add(dt_ns),
-                Some(_) => dt_ns,
-            };
-            let streak = u32::try_from((p.streak_ns + tick_ns - 1) / tick_ns).unwrap_or(u32::MAX);
-            p.candidate = candidate;
-            if !active {
-                p.recognized = None;
-            } else if streak >= self.config.recognition.n_consecutive {
-                p.recognized = candidate;
-            }
-            // Confidence and ambiguity from the softmax mass around each object.
-            let (mut confidence, mut ambiguity, mut runner_up_id) = (0.0, 0.0, None);
-            if let Some(cid) = candidate {
-                softmax(p.field.u(), temperature, &mut self.probabilities);
-                let mass = |pl: &Placed| pl.region.iter().map(|&i| self.probabilities[i]).sum::<f32>();
-                confidence = self.objects.get(&cid).map(&mass).unwrap_or(0.0);
-                let mut best: Option<(u32, f32)> = None;
-                for (id, pl) in self.objects.iter().filter(|(id, _)| **id != cid) {
-                    let m = mass(pl);
-                    if best.is_none_or(|(_, b)| m > b) {
-                        best = Some((*id, m));
-                    }
-                }
-                if let Some((id, m)) = best {
-                    runner_up_id = Some(id);
-                    ambiguity = if confidence > 0.0 { (m / confidence).min(1.0) } else { 1.0 };
-                }
-            }
-            let state = if !active {
-                State::Idle
-            } else if p.recognized.is_some() {
-                State::Recognized
-            } else {
-                State::Tracking
+            let candidate = if active { self.select(peak) } else { None };
+            let streak = p.update_streak(candidate, &clock);
+            let evidence = candidate.map_or_else(Evidence::default, |id| self.evidence(&p.field, id));
+            p.update_recognition(active, streak, evidence, &self.config.recognition);
+            let clarify = p.update_clarification(candidate, evidence, &clock, &self.config.recognition);
+            let state = match (active, p.recognized) {
+                (false, _) => State::Idle,
+                (true, Some(_)) => State::Recognized,
+                (true, None) => State::Tracking,
             };
             self.referents.push(Referent {
                 stamp_ns: now_ns,
@@ -620,17 +556,149 @@ impl Recognizer {
                 object_id: p.recognized,
                 candidate_id: candidate,
                 streak,
-                confidence: confidence.min(1.0),
-                ambiguity,
-                runner_up_id,
+                confidence: evidence.confidence.min(1.0),
+                ambiguity: evidence.ambiguity,
+                runner_up_id: evidence.runner_up_id,
+                clarify,
                 peak_x_m: peak.x_m,
                 peak_y_m: peak.y_m,
                 peak_u: peak.u,
             });
         }
         for id in forgotten {
-            self.persons.remove(&id);
+            persons.remove(&id);
         }
+        self.persons = persons;
+    }
+
+    /// Builds the person's attention map (Eq. 5 and 6, maps.rs) and steps their field with it; returns whether any
+    /// cue is active.
+    fn stimulate(&mut self, p: &mut Person, dt_secs: f64) -> bool {
+        let cues = p.cues.iter().flatten().map(|c| ((c.x_m, c.y_m), c.variance_m2, c.weight));
+        let total_weight = gesture_map(&self.grid, cues, (&mut self.gx, &mut self.gy), &mut self.gesture);
+        attention_map(&self.gesture, total_weight, &self.object_map, &self.config.attention, &mut p.stimulus);
+        // A stimulus of the field's own size built from finite numbers cannot be refused.
+        let _ = p.field.step(&p.stimulus, dt_secs);
+        total_weight > 0.0
+    }
+
+    /// Selection (Eq. 7): a peak at or above threshold names the nearest object within the association radius.
+    fn select(&self, peak: dnf_core::Peak) -> Option<u32> {
+        (peak.u >= self.config.field.theta as f32)
+            .then(|| nearest(&self.objects, (peak.x_m, peak.y_m), self.config.recognition.association_radius_m))
+            .flatten()
+    }
+
+    /// Confidence and ambiguity of a candidate from the softmax mass (Eq. 7) of the field around each object.
+    fn evidence(&mut self, field: &Field, candidate: u32) -> Evidence {
+        softmax(field.u(), self.config.recognition.softmax_temperature as f32, &mut self.probabilities);
+        let mass = |pl: &Placed| pl.region.iter().map(|&i| self.probabilities[i]).sum::<f32>();
+        let confidence = self.objects.get(&candidate).map(&mass).unwrap_or(0.0);
+        let mut best: Option<(u32, f32)> = None;
+        for (id, pl) in self.objects.iter().filter(|(id, _)| **id != candidate) {
+            let m = mass(pl);
+            if best.is_none_or(|(_, b)| m > b) {
+                best = Some((*id, m));
+            }
+        }
+        let (runner_up_id, ambiguity) = match best {
+            Some((id, m)) => (Some(id), if confidence > 0.0 { (m / confidence).min(1.0) } else { 1.0 }),
+            None => (None, 0.0),
+        };
+        Evidence { candidate_id: Some(candidate), confidence, ambiguity, runner_up_id }
+    }
+}
+
+/// The tick's durations in nanoseconds.
+struct TickClock {
+    timeout_ns: i64,
+    forget_ns: i64,
+    /// The configured tick (at least 1 ns, so a streak always grows and divisions are defined).
+    tick_ns: i64,
+    /// The field time this tick advances (at least 1 ns).
+    dt_ns: i64,
+    /// Field time two objects must stay close in evidence before the referent asks (0: never).
+    clarify_ns: i64,
+}
+
+impl TickClock {
+    fn new(config: &RecognizerConfig, dt_secs: f64) -> Self {
+        let ns = |secs: f64| (secs * 1e9).round() as i64;
+        Self {
+            timeout_ns: ns(config.cue_timeout_secs),
+            forget_ns: ns(config.person_forget_secs),
+            tick_ns: ns(config.dt_secs).max(1),
+            dt_ns: ns(dt_secs).max(1),
+            clarify_ns: ns(config.recognition.clarify_secs),
+        }
+    }
+}
+
+/// What the field says about a candidate at one tick.
+#[derive(Debug, Clone, Copy, Default)]
+struct Evidence {
+    candidate_id: Option<u32>,
+    /// Softmax mass around the candidate.
+    confidence: f32,
+    /// Runner-up's mass over the candidate's, in [0, 1].
+    ambiguity: f32,
+    runner_up_id: Option<u32>,
+}
+
+impl Person {
+    /// A cue older than the timeout stops stimulating.
+    fn expire_cues(&mut self, now_ns: i64, timeout_ns: i64) {
+        for slot in &mut self.cues {
+            if slot.is_some_and(|c| now_ns.saturating_sub(c.stamp_ns) > timeout_ns) {
+                *slot = None;
+            }
+        }
+    }
+
+    /// The streak is field time in configured ticks, rounded up: at a fixed rate it counts ticks; when the caller
+    /// ticks on events (`step_for`), n selections still mean n ticks' worth of time, not n events.
+    fn update_streak(&mut self, candidate: Option<u32>, clock: &TickClock) -> u32 {
+        self.streak_ns = match candidate {
+            None => 0,
+            Some(id) if self.candidate == Some(id) => self.streak_ns.saturating_add(clock.dt_ns),
+            Some(_) => clock.dt_ns,
+        };
+        self.candidate = candidate;
+        u32::try_from((self.streak_ns + clock.tick_ns - 1) / clock.tick_ns).unwrap_or(u32::MAX)
+    }
+
+    /// Recognition: the candidate after `n_consecutive` selections, while it is clear enough of the runner-up
+    /// (`max_ambiguity`); nothing without an active cue. Otherwise the recognised object stays.
+    fn update_recognition(&mut self, active: bool, streak: u32, evidence: Evidence, rule: &RecognitionConfig) {
+        if !active {
+            self.recognized = None;
+        } else if streak >= rule.n_consecutive && f64::from(evidence.ambiguity) <= rule.max_ambiguity {
+            self.recognized = evidence.candidate_id;
+        }
+    }
+
+    /// The clarification: once the candidate and the same runner-up have stayed close in evidence (ambiguity at or
+    /// above `clarify_ambiguity`) for `clarify_secs` of field time, both are named, candidate first.
+    fn update_clarification(
+        &mut self,
+        candidate: Option<u32>,
+        evidence: Evidence,
+        clock: &TickClock,
+        rule: &RecognitionConfig,
+    ) -> Option<[u32; 2]> {
+        let pair =
+            candidate.zip(evidence.runner_up_id).filter(|_| f64::from(evidence.ambiguity) >= rule.clarify_ambiguity);
+        let same = |a: Option<(u32, u32)>, b: Option<(u32, u32)>| match (a, b) {
+            (Some((a0, a1)), Some((b0, b1))) => (a0, a1) == (b0, b1) || (a0, a1) == (b1, b0),
+            _ => false,
+        };
+        self.close_ns = match pair {
+            None => 0,
+            Some(_) if same(pair, self.close_pair) => self.close_ns.saturating_add(clock.dt_ns),
+            Some(_) => clock.dt_ns,
+        };
+        self.close_pair = pair;
+        pair.filter(|_| clock.clarify_ns > 0 && self.close_ns >= clock.clarify_ns).map(|(a, b)| [a, b])
     }
 }
 

@@ -2,7 +2,10 @@
 
 use indicatif::ProgressBar;
 use orr_core::ConfigError;
-use orr_sim::{Condition, GestureModality, PersonParams, SimError, Sparsity, Trial, conditions, trial_seed};
+use orr_sim::{
+    Condition, GestureModality, PersonFamily, PersonParams, SimError, Sparsity, Trial, TrialSpec, conditions,
+    trial_seed,
+};
 use rayon::prelude::*;
 
 use crate::metrics::{Outcome, Z95, bootstrap_ci, mean, quantile, score, wilson};
@@ -53,8 +56,8 @@ pub fn condition_label(c: &Condition) -> String {
 /// A decision timeline: `(tick time in ns, recognised object)` in increasing time.
 pub type Timeline = Vec<(i64, Option<u32>)>;
 
-/// One method on one trial: its timeline and the outcome of each reference.
-pub type MethodRun = (Timeline, Vec<Outcome>);
+/// One method on one trial: its timeline, whether it asked at each tick, and the outcome of each reference.
+pub type MethodRun = (Timeline, Vec<bool>, Vec<Outcome>);
 
 /// Runs every method on one trial and scores each of its references.
 ///
@@ -73,6 +76,7 @@ pub fn run_trial(trial: &Trial, methods: &[MethodSpec]) -> Result<Vec<MethodRun>
             let mut m = spec.build(&objects).map_err(|source| EvalError::Method { method: spec.name(), source })?;
             let mut next = 0;
             let mut timeline = Vec::with_capacity(ticks as usize);
+            let mut asks = Vec::with_capacity(ticks as usize);
             for k in 1..=ticks {
                 let now = k * tick_ns;
                 while let Some(c) = cues.get(next).filter(|c| c.stamp_ns <= now) {
@@ -80,10 +84,11 @@ pub fn run_trial(trial: &Trial, methods: &[MethodSpec]) -> Result<Vec<MethodRun>
                     next += 1;
                 }
                 timeline.push((now, m.tick(now)));
+                asks.push(m.asking());
             }
             let outcomes =
-                trial.references.iter().map(|r| score(&timeline, r.object_id, r.start_ns, r.end_ns)).collect();
-            Ok((timeline, outcomes))
+                trial.references.iter().map(|r| score(&timeline, &asks, r.object_id, r.start_ns, r.end_ns)).collect();
+            Ok((timeline, asks, outcomes))
         })
         .collect()
 }
@@ -151,8 +156,12 @@ pub struct Cell {
     pub ttr_p90: Option<Estimate>,
     /// Wrong switches per reference, in trial order.
     pub wrong_switches: Vec<f64>,
-    /// Mean wrong switches per reference.
+    /// Mean wrong switches (wrong recognitions) per reference.
     pub wrong_switches_mean: Option<Estimate>,
+    /// References in which the method asked "this one or that one?".
+    pub asked: Rate,
+    /// Wrong recognitions a robot that asks would not have acted on, per reference.
+    pub wrong_prevented_per_trial: f64,
 }
 
 impl Cell {
@@ -171,6 +180,9 @@ impl Cell {
             ttr_median: estimate(&ttr_secs, |v| quantile(v, 0.5), seed),
             ttr_p90: estimate(&ttr_secs, |v| quantile(v, 0.9), seed.wrapping_add(1)),
             wrong_switches_mean: estimate(&wrong_switches, mean, seed.wrapping_add(2)),
+            asked: Rate::new(count(|o| o.asked), n),
+            wrong_prevented_per_trial: outcomes.iter().map(|o| f64::from(o.wrong_prevented)).sum::<f64>()
+                / n.max(1) as f64,
             ttr_secs,
             wrong_switches,
         }
@@ -197,14 +209,59 @@ impl Evaluation {
     }
 }
 
-/// Simulates `trials` trials per condition with `person` (trial i seeded `trial_seed(seed, i)`, as
-/// [`orr_sim::trials_with`]) and runs every method on each, in parallel across trials.
-///
-/// The result does not depend on the number of threads: each trial is independent and the outcomes are gathered in
-/// trial order. `progress` advances by one per trial and condition.
+/// Who the trials are simulated with.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Population {
+    /// One person for every trial.
+    Person(PersonParams),
+    /// Members of a family: trial i is made by member `family.member(trial_seed(member_seed, i % members))`, so
+    /// another `member_seed` gives other people.
+    Family {
+        /// The ranges.
+        family: PersonFamily,
+        /// How many members take turns.
+        members: usize,
+        /// Seed of the members.
+        member_seed: u64,
+    },
+}
+
+impl Population {
+    /// The family's default ranges, `members` members drawn with `member_seed`.
+    pub fn family(members: usize, member_seed: u64) -> Self {
+        Population::Family { family: PersonFamily::default(), members, member_seed }
+    }
+
+    fn validate(&self) -> Result<(), SimError> {
+        match self {
+            Population::Person(p) => p.validate(),
+            Population::Family { family, members, .. } => {
+                family.validate()?;
+                if *members == 0 {
+                    return Err(SimError::InvalidParameter { name: "members", rule: ">= 1", value: 0.0 });
+                }
+                Ok(())
+            }
+        }
+    }
+
+    /// The spec of trial `index` of `condition` seeded `seed`.
+    fn trial_spec(&self, condition: &Condition, index: usize, seed: u64) -> TrialSpec {
+        let trial = trial_seed(seed, index as u64);
+        match self {
+            Population::Person(p) => condition.trial_spec(p, trial),
+            Population::Family { family, members, member_seed } => {
+                let member = family.member(trial_seed(*member_seed, (index % members) as u64));
+                condition.member_trial_spec(&member, trial)
+            }
+        }
+    }
+}
+
+/// [`evaluate_on`] with one person.
 ///
 /// # Errors
-/// [`EvalError::Sim`] for invalid person parameters, [`EvalError::Method`] for a method that cannot be built.
+/// As [`evaluate_on`].
 pub fn evaluate(
     person: &PersonParams,
     methods: &[MethodSpec],
@@ -212,17 +269,35 @@ pub fn evaluate(
     seed: u64,
     progress: &ProgressBar,
 ) -> Result<Evaluation, EvalError> {
-    person.validate()?;
+    evaluate_on(&Population::Person(person.clone()), methods, trials, seed, progress)
+}
+
+/// Simulates `trials` trials per condition with `population` (trial i seeded `trial_seed(seed, i)`, as
+/// [`orr_sim::trials_with`]) and runs every method on each, in parallel across trials.
+///
+/// The result does not depend on the number of threads: each trial is independent and the outcomes are gathered in
+/// trial order. `progress` advances by one per trial and condition.
+///
+/// # Errors
+/// [`EvalError::Sim`] for invalid person parameters, [`EvalError::Method`] for a method that cannot be built.
+pub fn evaluate_on(
+    population: &Population,
+    methods: &[MethodSpec],
+    trials: usize,
+    seed: u64,
+    progress: &ProgressBar,
+) -> Result<Evaluation, EvalError> {
+    population.validate()?;
     let conds = conditions();
     let tasks: Vec<(usize, usize)> = (0..conds.len()).flat_map(|c| (0..trials).map(move |i| (c, i))).collect();
     let results: Vec<Vec<Option<Outcome>>> = tasks
         .par_iter()
         .map(|&(c, i)| {
-            let trial = conds[c].trial_spec(person, trial_seed(seed, i as u64)).run()?;
+            let trial = population.trial_spec(&conds[c], i, seed).run()?;
             let out = run_trial(&trial, methods)?;
             progress.inc(1);
             // A trial of a condition holds one reference.
-            Ok(out.into_iter().map(|(_, o)| o.first().copied()).collect())
+            Ok(out.into_iter().map(|(_, _, o)| o.first().copied()).collect())
         })
         .collect::<Result<_, EvalError>>()?;
     let mut cells = Vec::with_capacity(methods.len() * conds.len());

@@ -27,8 +27,8 @@ mod sweep;
 
 pub use cues::{EvalCue, modality_index, scene_objects, table_cues, trial_inputs};
 pub use eval::{
-    BOOTSTRAP_RESAMPLES, BOOTSTRAP_SEED, Cell, Estimate, EvalError, Evaluation, MethodRun, PAPER_TABLE_II, Rate,
-    TICK_SECS, Timeline, condition_label, evaluate, run_trial,
+    BOOTSTRAP_RESAMPLES, BOOTSTRAP_SEED, Cell, Estimate, EvalError, Evaluation, MethodRun, PAPER_TABLE_II, Population,
+    Rate, TICK_SECS, Timeline, condition_label, evaluate, evaluate_on, run_trial,
 };
 pub use method::{
     Angle, BaselineConfig, Bayes, BayesConfig, Debounce, FieldMethod, Method, MethodSpec, Nearest, Vote, VoteConfig,

@@ -15,6 +15,10 @@ pub trait Method {
     fn observe(&mut self, cue: &EvalCue);
     /// Runs the tick at `now_ns` and returns the recognised object, if any.
     fn tick(&mut self, now_ns: i64) -> Option<u32>;
+    /// Whether the method asks "this one or that one?" after the last tick (only the field can).
+    fn asking(&self) -> bool {
+        false
+    }
 }
 
 /// The "recognised after `n` consecutive identical decisions" rule, as the field applies it to its own selections.
@@ -173,7 +177,7 @@ impl MethodSpec {
                 let mut rec = Recognizer::new((**config).clone())?;
                 rec.set_objects(objects)
                     .map_err(|e| ConfigError::Invalid { key: "objects".into(), reason: e.to_string() })?;
-                Box::new(FieldMethod { rec })
+                Box::new(FieldMethod { rec, asking: false })
             }
             MethodSpec::Nearest(c) => Box::new(Nearest::new(objects, *c)),
             MethodSpec::Angle(c) => Box::new(Angle::new(objects, *c)),
@@ -191,6 +195,7 @@ fn secs_to_ns(secs: f64) -> i64 {
 #[derive(Debug)]
 pub struct FieldMethod {
     rec: Recognizer,
+    asking: bool,
 }
 
 impl Method for FieldMethod {
@@ -202,7 +207,13 @@ impl Method for FieldMethod {
     }
 
     fn tick(&mut self, now_ns: i64) -> Option<u32> {
-        self.rec.step_at(now_ns).ok()?.first()?.object_id
+        let referent = self.rec.step_at(now_ns).ok()?.first().copied();
+        self.asking = referent.is_some_and(|r| r.clarify.is_some());
+        referent?.object_id
+    }
+
+    fn asking(&self) -> bool {
+        self.asking
     }
 }
 

@@ -16,22 +16,29 @@ pub struct Outcome {
     /// that never happens before the reference ends.
     pub time_to_recognition_secs: Option<f64>,
     /// Ticks during the reference where the decision changes to a wrong object (from nothing, the right object or
-    /// another wrong one).
+    /// another wrong one): the wrong recognitions.
     pub wrong_switches: u32,
+    /// The method asked "this one or that one?" at some tick of the reference.
+    pub asked: bool,
+    /// Wrong recognitions at a tick where the method asked then or earlier in the reference: a robot that asks
+    /// instead of acting would not have acted on them.
+    pub wrong_prevented: u32,
 }
 
 /// Scores one reference, `target` held from `start_ns` (movement onset) to `end_ns` (the next onset, exclusive),
 /// on a timeline of `(tick time, decision)` in increasing time.
 ///
 /// Ticks in `[start_ns, end_ns)` belong to the reference; the decision before its first tick is that of the last
-/// earlier tick (none if there is none).
-pub fn score(timeline: &[(i64, Option<u32>)], target: u32, start_ns: i64, end_ns: i64) -> Outcome {
+/// earlier tick (none if there is none). `asks[i]` says whether the method asked at tick `i` (missing: no).
+pub fn score(timeline: &[(i64, Option<u32>)], asks: &[bool], target: u32, start_ns: i64, end_ns: i64) -> Outcome {
+    let mut asked = false;
+    let mut wrong_prevented = 0;
     let mut previous = None;
     let mut last = None;
     let mut first_recognised = None;
     let mut ttr = None;
     let mut wrong_switches = 0;
-    for &(t, d) in timeline {
+    for (i, &(t, d)) in timeline.iter().enumerate() {
         if t < start_ns {
             previous = d;
             continue;
@@ -39,8 +46,10 @@ pub fn score(timeline: &[(i64, Option<u32>)], target: u32, start_ns: i64, end_ns
         if t >= end_ns {
             break;
         }
+        asked |= asks.get(i).copied().unwrap_or(false);
         if d != previous && d.is_some_and(|id| id != target) {
             wrong_switches += 1;
+            wrong_prevented += u32::from(asked);
         }
         if first_recognised.is_none() && d.is_some() {
             first_recognised = d;
@@ -56,6 +65,8 @@ pub fn score(timeline: &[(i64, Option<u32>)], target: u32, start_ns: i64, end_ns
         first_correct: first_recognised == Some(target),
         time_to_recognition_secs: ttr,
         wrong_switches,
+        asked,
+        wrong_prevented,
     }
 }
 

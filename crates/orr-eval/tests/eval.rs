@@ -149,7 +149,7 @@ fn timeline(decisions: &[Option<u32>]) -> Vec<(i64, Option<u32>)> {
 fn score_defines_success_time_to_recognition_and_wrong_switches() {
     // Ticks at 0.1 .. 1.0 s; the reference runs from 0.2 s to 0.9 s (exclusive).
     let t = timeline(&[Some(9), None, Some(2), Some(1), Some(2), Some(1), None, Some(1), Some(2), Some(2)]);
-    let o = score(&t, 1, 2 * TICK, 9 * TICK);
+    let o = score(&t, &[], 1, 2 * TICK, 9 * TICK);
     // Ticks in the reference: 0.2 None, 0.3 2, 0.4 1, 0.5 2, 0.6 1, 0.7 None, 0.8 1.
     assert!(o.success, "last decision before the end is 1");
     assert!(!o.first_correct, "first recognised was 2");
@@ -157,11 +157,16 @@ fn score_defines_success_time_to_recognition_and_wrong_switches() {
     assert_eq!(o.wrong_switches, 2, "None -> 2 and 1 -> 2");
     // A decision that stays wrong counts once; success fails; no recognition.
     let t = timeline(&[Some(2), Some(2), Some(2)]);
-    let o = score(&t, 1, 0, 10 * TICK);
+    let o = score(&t, &[], 1, 0, 10 * TICK);
     assert_eq!((o.success, o.first_correct, o.time_to_recognition_secs, o.wrong_switches), (false, false, None, 1));
     // A wrong decision carried over from before the onset is not a switch.
-    let o = score(&t, 1, 2 * TICK, 10 * TICK);
+    let o = score(&t, &[], 1, 2 * TICK, 10 * TICK);
     assert_eq!(o.wrong_switches, 0);
+    assert!(!o.asked);
+    // A wrong recognition at or after a question of the same reference is one the question would have prevented.
+    let t = timeline(&[Some(2), Some(1), Some(3), Some(1)]);
+    let o = score(&t, &[false, true, false, false], 1, 0, 10 * TICK);
+    assert_eq!((o.asked, o.wrong_switches, o.wrong_prevented), (true, 2, 1), "2 before the question, 3 after it");
 }
 
 #[test]

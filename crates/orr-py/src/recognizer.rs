@@ -86,6 +86,7 @@ impl PyRecognizer {
             confidence: 0.0,
             ambiguity: 0.0,
             runner_up_id: None,
+            clarify: None,
             peak_x_m: x,
             peak_y_m: y,
             peak_u: self.rec.config().field.h as f32,

@@ -36,6 +36,7 @@
 
 mod cue;
 mod error;
+mod family;
 mod noise;
 mod params;
 mod person;
@@ -47,6 +48,7 @@ pub use cue::{
     direction_from_yaw_pitch, yaw_pitch_from_direction,
 };
 pub use error::SimError;
+pub use family::{Member, PersonFamily};
 pub use params::PersonParams;
 pub use person::{GestureModality, Person};
 pub use scene::{Scene, SimObject, Sparsity};

@@ -37,6 +37,12 @@ pub struct PersonParams {
     /// Standard deviation of the head-pose estimator's yaw error, radians. Notes: 1.25 x HopeNet's AFLW2000
     /// yaw MAE of 6.47 deg = 8.1 deg (frontal faces).
     pub head_yaw_sigma_rad: f64,
+    /// Systematic yaw bias of the head-pose ray, radians, positive turns it to the person's left (a person's head
+    /// habitually turned, or an estimator biased for this face). 0 for the calibrated person; the family
+    /// ([`crate::PersonFamily`]) draws 0-5 deg per person.
+    pub gaze_bias_left_rad: f64,
+    /// Systematic pitch bias of the head-pose ray, radians, positive raises it. See `gaze_bias_left_rad`.
+    pub gaze_bias_up_rad: f64,
     /// Standard deviation of the estimator's pitch error, radians. Notes: 1.25 x pitch MAE 6.56 deg = 8.2 deg.
     pub head_pitch_sigma_rad: f64,
     /// Standard deviation of the estimator's roll error, radians. Notes: 1.25 x roll MAE 5.44 deg = 6.8 deg.
@@ -96,6 +102,8 @@ impl Default for PersonParams {
             head_pitch_ratio: 0.69,
             head_yaw_sigma_rad: (1.25 * 6.47_f64).to_radians(),
             head_pitch_sigma_rad: (1.25 * 6.56_f64).to_radians(),
+            gaze_bias_left_rad: 0.0,
+            gaze_bias_up_rad: 0.0,
             head_roll_sigma_rad: (1.25 * 5.44_f64).to_radians(),
             pointing_sigma_rad: 10.0_f64.to_radians(),
             pointing_bias_up_rad: 4.0_f64.to_radians(),
@@ -118,7 +126,7 @@ impl PersonParams {
     /// The defaults with every imperfection scaled by `scale`: 0 is a perfect person and perfect sensors,
     /// 1 the calibrated level, 2 twice as bad.
     ///
-    /// Scaled: the five sigmas and both biases (times `scale`), the head undershoot (`1 - ratio`) and the drop
+    /// Scaled: the five sigmas and the four biases (times `scale`), the head undershoot (`1 - ratio`) and the drop
     /// probability (`1 - keep_probability`) (times `scale`, clamped so the result stays in [0, 1]), and the glance
     /// rate. Not scaled: geometry, timing, frame rates, the drift share and time.
     pub fn with_noise_scale(scale: f64) -> Self {
@@ -145,6 +153,8 @@ impl PersonParams {
             pointing_sigma_rad: scale * self.pointing_sigma_rad,
             pointing_bias_up_rad: scale * self.pointing_bias_up_rad,
             pointing_bias_left_rad: scale * self.pointing_bias_left_rad,
+            gaze_bias_left_rad: scale * self.gaze_bias_left_rad,
+            gaze_bias_up_rad: scale * self.gaze_bias_up_rad,
             keep_probability: shrink(self.keep_probability),
             glance_rate_hz: scale * self.glance_rate_hz,
             ..self.clone()
@@ -184,6 +194,8 @@ impl PersonParams {
         check("pointing_sigma_rad", "finite and >= 0 rad", self.pointing_sigma_rad, self.pointing_sigma_rad >= 0.0)?;
         check("pointing_bias_up_rad", "finite", self.pointing_bias_up_rad, true)?;
         check("pointing_bias_left_rad", "finite", self.pointing_bias_left_rad, true)?;
+        check("gaze_bias_left_rad", "finite", self.gaze_bias_left_rad, true)?;
+        check("gaze_bias_up_rad", "finite", self.gaze_bias_up_rad, true)?;
         check("drift_share", "in [0, 1]", self.drift_share, unit(self.drift_share))?;
         check("drift_tau_secs", "finite and > 0 s", self.drift_tau_secs, self.drift_tau_secs > 0.0)?;
         check("keep_probability", "in [0, 1]", self.keep_probability, unit(self.keep_probability))?;

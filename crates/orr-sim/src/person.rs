@@ -397,8 +397,8 @@ impl Person {
             return None;
         }
         let p = &self.params;
-        let yaw_rad = lerp(self.neutral.0, ideal.0, p.head_yaw_ratio) + err[0];
-        let pitch_rad = lerp(self.neutral.1, ideal.1, p.head_pitch_ratio) + err[1];
+        let yaw_rad = lerp(self.neutral.0, ideal.0, p.head_yaw_ratio) + err[0] + p.gaze_bias_left_rad;
+        let pitch_rad = lerp(self.neutral.1, ideal.1, p.head_pitch_ratio) + err[1] + p.gaze_bias_up_rad;
         let head = HeadPose { position: self.eye.into(), yaw_rad, pitch_rad, roll_rad: err[2] };
         Some(SimCue {
             stamp_ns: t_ns,

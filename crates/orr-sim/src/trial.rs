@@ -5,7 +5,7 @@ use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
 use crate::person::secs_to_ns;
-use crate::{GestureModality, Glance, Person, PersonParams, Reference, Scene, SimCue, SimError, Sparsity};
+use crate::{GestureModality, Glance, Member, Person, PersonParams, Reference, Scene, SimCue, SimError, Sparsity};
 
 /// Random stream of a trial seed that picks random targets (streams 1-3 are the person's).
 const TARGET_STREAM: u64 = 4;
@@ -205,6 +205,14 @@ impl Condition {
             duration_ns: None,
             seed,
         }
+    }
+
+    /// The trial spec of this condition for a family member: the member's parameters, standing where they stand.
+    pub fn member_trial_spec(&self, member: &Member, seed: u64) -> TrialSpec {
+        let mut spec = self.trial_spec(&member.params, seed);
+        spec.scene.person_x_m = member.person_x_m;
+        spec.scene.person_y_m = member.person_y_m;
+        spec
     }
 }
 

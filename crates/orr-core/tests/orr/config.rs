@@ -1,5 +1,6 @@
 //! The paper preset, TOML round trips, and errors that name the key.
 
+use dnf_core::DnfError;
 use orr_core::{ConfigError, RecognizerConfig};
 
 fn shipped() -> String {
@@ -29,7 +30,11 @@ fn toml_round_trips_and_the_shipped_preset_is_the_default() {
 #[test]
 fn bad_configs_name_the_key_and_the_reason() {
     let err = RecognizerConfig::from_toml_str("[recognizer.field]\ntau_secs = -1.0\n").unwrap_err();
-    assert_eq!(err.to_string(), "recognizer.field.tau_secs must be finite and > 0 s, got -1");
+    assert_eq!(err.to_string(), "recognizer.field tau_secs must be finite and > 0 s, got -1");
+    assert!(
+        matches!(&err, ConfigError::Rejected { source: DnfError::InvalidParameter { name: "tau_secs", .. }, .. }),
+        "the field library's error is kept as the source: {err:?}"
+    );
     let err = RecognizerConfig::from_toml_str("[recognizer]\ndt_secs = 0.0\n").unwrap_err();
     assert_eq!(err.to_string(), "recognizer.dt_secs must be finite and > 0 s, got 0");
     let err = RecognizerConfig::from_toml_str("[recognizer]\nbogus = 1\n").unwrap_err();
