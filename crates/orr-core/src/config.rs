@@ -1,4 +1,5 @@
-//! The recogniser's configuration: data with defaults (the paper preset), parsed from TOML and validated.
+//! The recogniser's configuration: data with defaults (the recommended preset; the paper preset beside it), parsed
+//! from TOML and validated.
 
 use dnf_core::{Border, DEFAULT_CUTOFF, DnfError, Engine, FieldParams, Grid, Kernel, KernelSpec};
 use serde::{Deserialize, Serialize};
@@ -21,7 +22,7 @@ pub enum ConfigError {
         reason: String,
     },
     /// The field library refused a part of the config (the table's grid, the kernel, the field).
-    #[error("{key} {source}")]
+    #[error("{key}: {source}")]
     Rejected {
         /// Dotted key of the part, e.g. `recognizer.kernel`.
         key: String,
@@ -168,7 +169,7 @@ impl Default for RecognitionConfig {
     }
 }
 
-/// Everything the recogniser needs; `Default` is the paper preset.
+/// Everything the recogniser needs; `Default` is the recommended preset, [`RecognizerConfig::paper`] Table I.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct RecognizerConfig {
@@ -210,8 +211,9 @@ pub struct RecognizerConfig {
 }
 
 impl Default for RecognizerConfig {
+    /// The recommended preset ([`RecognizerConfig::recommended`], `configs/recommended.toml`).
     fn default() -> Self {
-        Self::paper()
+        Self::recommended()
     }
 }
 
@@ -261,15 +263,43 @@ impl RecognizerConfig {
         }
     }
 
+    /// The recommended preset (`configs/recommended.toml`, the default): the paper preset with the changes that
+    /// the evaluation on a family of simulated people supports (docs/EVALUATION.md, docs/MODEL.md "Beyond the
+    /// paper"):
+    ///
+    /// - divisive normalisation of the attention map (semi-saturation 0.01) and a lower resting level `h` -0.35:
+    ///   the most attended object gets a full-strength stimulus even when the undershooting head puts the gaze
+    ///   hits beyond it, and a peak needs its input instead of sustaining itself on the first, often wrong, object;
+    /// - `tau_secs` 0.5 and `n_consecutive` 1: the slower field integrates the noisy cues itself, so the
+    ///   n-consecutive rule on top of it only adds delay;
+    /// - hit-point variances derived from each ray's length and incidence, gaze floored at 0.06 m^2 (the text's
+    ///   "gaze is the broader one"), pointing at Table I's 0.06 m^2;
+    /// - the clarification on: after 0.3 s of two objects close in evidence (ambiguity >= 0.5) the referent
+    ///   names both.
+    pub fn recommended() -> Self {
+        let mut c = Self::paper();
+        c.attention.normalization = Normalization::Divisive;
+        c.attention.semi_saturation = 0.01;
+        c.field.h = -0.35;
+        c.field.tau_secs = 0.5;
+        c.recognition.n_consecutive = 1;
+        c.recognition.clarify_secs = 0.3;
+        c.modalities[GAZE].variance_m2 = 0.06;
+        for m in &mut c.modalities {
+            m.variance_mode = VarianceMode::Derived;
+        }
+        c
+    }
+
     /// Parses a TOML document's `[recognizer]` table (other top-level tables, such as `[daemon]`, are left to
-    /// their owners; a missing `[recognizer]` means the paper preset) and validates it.
+    /// their owners; a missing `[recognizer]` means the default, recommended preset) and validates it.
     ///
     /// # Errors
     /// [`ConfigError::Parse`] naming the unknown key or wrong type, [`ConfigError::Invalid`] naming the key and rule.
     pub fn from_toml_str(text: &str) -> Result<Self, ConfigError> {
         let mut doc: toml::Table = toml::from_str(text).map_err(|e| ConfigError::Parse(e.to_string()))?;
         let config = match doc.remove("recognizer") {
-            None => Self::paper(),
+            None => Self::default(),
             Some(value) => Self::deserialize(value).map_err(|e| ConfigError::Parse(format!("in [recognizer]: {e}")))?,
         };
         config.validate()?;
@@ -312,7 +342,13 @@ impl RecognizerConfig {
             return bad("max_persons", format!("must be in 1..=1024, got {}", self.max_persons));
         }
         let grid = self.grid().map_err(|source| ConfigError::Rejected { key: "recognizer.table".into(), source })?;
-        self.field.validate().map_err(|source| ConfigError::Rejected { key: "recognizer.field".into(), source })?;
+        self.field.validate().map_err(|source| {
+            let key = match &source {
+                DnfError::InvalidParameter { name, .. } => format!("recognizer.field.{name}"),
+                _ => "recognizer.field".into(),
+            };
+            ConfigError::Rejected { key, source }
+        })?;
         let kernel = self
             .kernel
             .build(self.table.cell_size_m, self.kernel_cutoff)

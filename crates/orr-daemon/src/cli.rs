@@ -40,7 +40,7 @@ pub enum Command {
 /// `run`.
 #[derive(Debug, clap::Args)]
 pub struct RunArgs {
-    /// TOML file with [daemon] and [recognizer] tables (default: the embedded paper preset).
+    /// TOML file with [daemon] and [recognizer] tables (default: the recommended preset, configs/recommended.toml).
     #[arg(long, value_name = "FILE")]
     pub config: Option<PathBuf>,
     /// Prefix of the service names (overrides daemon.service_prefix).

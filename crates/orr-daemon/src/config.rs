@@ -7,7 +7,8 @@ use std::time::Duration;
 use orr_core::RecognizerConfig;
 use serde::{Deserialize, Serialize};
 
-/// The shipped preset (`configs/paper.toml`); a test checks that it equals the defaults.
+/// The shipped paper preset (`configs/paper.toml`); a test checks that its `[daemon]` table is the daemon's defaults
+/// and its `[recognizer]` table `RecognizerConfig::paper()`. The default recogniser is the recommended preset.
 pub const PAPER_TOML: &str = include_str!("../../../configs/paper.toml");
 
 /// A configuration that cannot be used: the dotted key and the reason.
@@ -247,7 +248,7 @@ pub struct Config {
 
 impl Default for Config {
     fn default() -> Self {
-        Self { daemon: DaemonConfig::default(), recognizer: RecognizerConfig::paper() }
+        Self { daemon: DaemonConfig::default(), recognizer: RecognizerConfig::default() }
     }
 }
 
@@ -316,6 +317,7 @@ mod tests {
         let shipped = Config::from_toml_str(PAPER_TOML).unwrap();
         assert_eq!(shipped.daemon, DaemonConfig::default());
         assert_eq!(shipped.recognizer, RecognizerConfig::paper());
+        assert_eq!(Config::default().recognizer, RecognizerConfig::recommended(), "the default is the recommended");
     }
 
     #[test]

@@ -166,6 +166,7 @@ pub fn run(options: &DemoOptions) -> anyhow::Result<()> {
     let mut next_window = 0;
     let mut sim_cues: Vec<SimCue> = Vec::new();
     let mut shown: BTreeMap<u32, (u8, Option<u32>)> = BTreeMap::new();
+    let mut asked: BTreeMap<u32, Option<[u32; 2]>> = BTreeMap::new();
     let mut cleared = false;
     let mut interrupted = false;
     loop {
@@ -204,6 +205,19 @@ pub fn run(options: &DemoOptions) -> anyhow::Result<()> {
         while let Ok(Some(sample)) = referent_sub.receive() {
             let r: Referent = *sample;
             let t = r.stamp_ns - t0;
+            if let Some([a, b]) =
+                r.clarify_pair().filter(|_| asked.insert(r.person_id, r.clarify_pair()) != Some(r.clarify_pair()))
+            {
+                println!(
+                    "{:6.2} s  person {}  asks: this one or that one? object {a} {} or object {b} {}",
+                    t as f64 * 1e-9,
+                    r.person_id,
+                    label(a),
+                    label(b)
+                );
+            } else if r.clarify == 0 {
+                asked.remove(&r.person_id);
+            }
             let key = (r.state, r.object());
             if shown.get(&r.person_id) != Some(&key) {
                 shown.insert(r.person_id, key);

@@ -304,7 +304,8 @@ pub fn to_wire(r: &Referent, tick: u64) -> orr_msgs::Referent {
         peak_x_m: r.peak_x_m,
         peak_y_m: r.peak_y_m,
         peak_u: r.peak_u,
-        _reserved0: [0; 4],
+        clarify: u8::from(r.clarify.is_some()),
+        _reserved0: [0; 3],
     }
 }
 

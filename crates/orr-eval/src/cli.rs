@@ -18,19 +18,31 @@ pub struct Cli {
 pub enum Command {
     /// Every method on the four conditions of Table II: tables on stdout, CSV and PNG into --out.
     Run(RunArgs),
-    /// Sensitivity of the field to its parameters and of every method to the noise level.
+    /// Sensitivity of the field to its parameters and of every method to the noise level (calibrated person).
     Sweep(RunArgs),
+    /// Speed/accuracy curves of every method (its commitment knob swept): CSV, Markdown and PNG into --out.
+    Curves(RunArgs),
 }
 
 /// Options of both subcommands.
 #[derive(Debug, clap::Args)]
 pub struct RunArgs {
-    /// Trials per condition (default: 1000 for run, 200 for sweep).
+    /// Trials per condition (default: 1000 for run, 200 for sweep, 300 for curves).
     #[arg(long)]
     pub trials: Option<usize>,
-    /// Seed of the trials (default: 1 for run, 2 for sweep, so the preset is chosen on other trials than reported).
+    /// Seed of the trials (default: 1 for run and curves, 2 for sweep).
     #[arg(long)]
     pub seed: Option<u64>,
+    /// Seed of the family members who make the trials (run, curves; default 1: the held-out people. Presets are
+    /// chosen with `--seed 2 --member-seed 2`).
+    #[arg(long)]
+    pub member_seed: Option<u64>,
+    /// How many family members take turns (run, curves).
+    #[arg(long, default_value_t = 20)]
+    pub members: usize,
+    /// Use orr-sim's single calibrated person instead of the family (run, curves).
+    #[arg(long)]
+    pub calibrated: bool,
     /// Folder for the CSV, Markdown and PNG files.
     #[arg(long, default_value = "docs/eval")]
     pub out: PathBuf,

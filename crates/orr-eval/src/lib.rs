@@ -17,6 +17,7 @@
 //! ```
 
 mod cues;
+mod curves;
 mod eval;
 mod method;
 pub mod metrics;
@@ -26,6 +27,7 @@ pub mod report;
 mod sweep;
 
 pub use cues::{EvalCue, modality_index, scene_objects, table_cues, trial_inputs};
+pub use curves::{CurvePoint, RECOMMENDED, baseline_curves, best_within, curve_methods, curves};
 pub use eval::{
     BOOTSTRAP_RESAMPLES, BOOTSTRAP_SEED, Cell, Estimate, EvalError, Evaluation, MethodRun, PAPER_TABLE_II, Population,
     Rate, TICK_SECS, Timeline, condition_label, evaluate, evaluate_on, run_trial,

@@ -1,4 +1,4 @@
-//! `orr-eval run` / `orr-eval sweep`: see docs/EVALUATION.md.
+//! `orr-eval run` / `orr-eval curves` / `orr-eval sweep`: see docs/EVALUATION.md.
 
 mod cli;
 
@@ -8,7 +8,7 @@ use std::time::Instant;
 use anyhow::{Context, Result};
 use clap::Parser;
 use indicatif::{ProgressBar, ProgressStyle};
-use orr_eval::{evaluate, plot, presets, report, sweep, sweep_tasks};
+use orr_eval::{Population, curve_methods, curves, evaluate_on, plot, presets, report, sweep, sweep_tasks};
 use orr_sim::PersonParams;
 
 use crate::cli::{Cli, Command, RunArgs};
@@ -18,7 +18,17 @@ fn main() -> Result<()> {
     match cli.command {
         Command::Run(args) => run(&args),
         Command::Sweep(args) => run_sweep(&args),
+        Command::Curves(args) => run_curves(&args),
     }
+}
+
+/// The population of `run` and `curves`, and its part of the command line that reproduces it.
+fn population(args: &RunArgs) -> (Population, String) {
+    if args.calibrated {
+        return (Population::Person(PersonParams::default()), " --calibrated".into());
+    }
+    let member_seed = args.member_seed.unwrap_or(1);
+    (Population::family(args.members, member_seed), format!(" --member-seed {member_seed} --members {}", args.members))
 }
 
 fn progress(total: u64, what: &str) -> ProgressBar {
@@ -49,14 +59,16 @@ fn run(args: &RunArgs) -> Result<()> {
     let methods = presets::compared_methods();
     let start = Instant::now();
     let bar = progress((trials * 4) as u64, "run");
-    let eval = evaluate(&PersonParams::default(), &methods, trials, seed, &bar)?;
+    let (population, who) = population(args);
+    let eval = evaluate_on(&population, &methods, trials, seed, &bar)?;
     bar.finish_and_clear();
     let secs = start.elapsed().as_secs_f64();
-    let command = format!("cargo run --release -p orr-eval -- run --trials {trials} --seed {seed}");
+    let command = format!("cargo run --release -p orr-eval -- run --trials {trials} --seed {seed}{who}");
     let tables = format!(
-        "Success rate at the end of the hold, % [95 % Wilson CI], {trials} trials per condition, seed {seed}:\n\n{}\n\
+        "First recognised correct, % [95 % Wilson CI], with the median time to recognition, {trials} trials per \
+         condition, seed {seed}:\n\n{}\n\
          All metrics [95 % CI: Wilson for rates, bootstrap of {} resamples for the rest]:\n\n{}",
-        report::success_table(&eval),
+        report::first_correct_table(&eval),
         orr_eval::BOOTSTRAP_RESAMPLES,
         report::detail_table(&eval),
     );
@@ -72,6 +84,39 @@ fn run(args: &RunArgs) -> Result<()> {
         "{} trials x {} methods in {secs:.1} s on {} threads; files in {}",
         trials * 4,
         methods.len(),
+        rayon::current_num_threads(),
+        args.out.display()
+    );
+    Ok(())
+}
+
+fn run_curves(args: &RunArgs) -> Result<()> {
+    let trials = args.trials.unwrap_or(300);
+    let seed = args.seed.unwrap_or(1);
+    std::fs::create_dir_all(&args.out).with_context(|| format!("creating {}", args.out.display()))?;
+    let start = Instant::now();
+    let bar = progress((trials * 4) as u64, "curves");
+    let (population, who) = population(args);
+    let points = curves(&population, trials, seed, &bar)?;
+    bar.finish_and_clear();
+    let secs = start.elapsed().as_secs_f64();
+    let command = format!("cargo run --release -p orr-eval -- curves --trials {trials} --seed {seed}{who}");
+    let text = format!(
+        "The recommended preset against every baseline's curve, {trials} trials per condition, seed {seed}:\n\n{}\n\
+         Every setting (the method's default in bold):\n\n{}",
+        report::frontier_table(&points),
+        report::curves_table(&points),
+    );
+    println!("{text}");
+    write(&args.out, "curves.md", &format!("<!-- {command} -->\n\n{text}"))?;
+    write(&args.out, "curves.csv", &report::curves_csv(&points))?;
+    if !args.no_plots {
+        plot_to(&args.out, "curves.png", |p| plot::curves(&points, p))?;
+    }
+    eprintln!(
+        "{} settings on {} trials in {secs:.1} s on {} threads; files in {}",
+        curve_methods().len(),
+        trials * 4,
         rayon::current_num_threads(),
         args.out.display()
     );

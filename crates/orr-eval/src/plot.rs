@@ -11,7 +11,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::{FontStyle, register_font};
 
-use crate::{Evaluation, PAPER_TABLE_II, Variant, condition_label};
+use crate::{CurvePoint, Evaluation, PAPER_TABLE_II, Variant, condition_label};
 use orr_sim::conditions;
 
 /// A plotting failure (backend or font).
@@ -329,6 +329,78 @@ pub fn noise_lines(variants: &[Variant], path: &Path) -> Result<(), PlotError> {
                 chart
                     .configure_series_labels()
                     .position(SeriesLabelPosition::LowerLeft)
+                    .background_style(WHITE.mix(0.85))
+                    .border_style(BLACK)
+                    .label_font(("sans-serif", 12))
+                    .draw()
+                    .map_err(err)?;
+            }
+        }
+        Ok(())
+    })
+}
+
+/// `curves.png`: first recognised correct % against the median time to recognition, one panel per condition, one
+/// line per curve through its settings (in order of time), the recommended preset's default point ringed.
+///
+/// # Errors
+/// A backend error (e.g. the file cannot be written).
+pub fn curves(points: &[CurvePoint], path: &Path) -> Result<(), PlotError> {
+    register();
+    let mut names: Vec<&str> = Vec::new();
+    for p in points {
+        if !names.contains(&p.curve.as_str()) {
+            names.push(&p.curve);
+        }
+    }
+    let t_max = (0..4).flat_map(|c| points.iter().filter_map(move |p| p.ttr_secs(c))).fold(1.0, f64::max) + 0.2;
+    render(path, (1500, 1000), |root| {
+        let root = root
+            .titled(
+                "First recognised correct % against median time to recognition (s), held-out people",
+                ("sans-serif", 24),
+            )
+            .map_err(err)?;
+        for (c, area) in root.split_evenly((2, 2)).iter().enumerate() {
+            let mut chart = ChartBuilder::on(area)
+                .caption(condition_label(&conditions()[c]), ("sans-serif", 18))
+                .margin(10)
+                .x_label_area_size(35)
+                .y_label_area_size(50)
+                .build_cartesian_2d(0f64..t_max, 0f64..102f64)
+                .map_err(err)?;
+            chart
+                .configure_mesh()
+                .x_desc("median time to recognition, s")
+                .y_desc("first recognised correct %")
+                .label_style(("sans-serif", 13))
+                .draw()
+                .map_err(err)?;
+            for (i, name) in names.iter().enumerate() {
+                let mut pts: Vec<(f64, f64)> = points
+                    .iter()
+                    .filter(|p| p.curve == *name)
+                    .filter_map(|p| Some((p.ttr_secs(c)?, 100.0 * p.first_correct(c))))
+                    .collect();
+                pts.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
+                let col = colour(i);
+                let width = if name.starts_with("field") { 3 } else { 1 };
+                chart
+                    .draw_series(LineSeries::new(pts.clone(), col.stroke_width(width)))
+                    .map_err(err)?
+                    .label(*name)
+                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], col.stroke_width(2)));
+                chart.draw_series(pts.iter().map(|&p| Circle::new(p, 3, col.filled()))).map_err(err)?;
+            }
+            let ring = points
+                .iter()
+                .filter(|p| p.is_default && p.curve == crate::RECOMMENDED)
+                .filter_map(|p| Some((p.ttr_secs(c)?, 100.0 * p.first_correct(c))));
+            chart.draw_series(ring.map(|p| Circle::new(p, 9, BLACK.stroke_width(2)))).map_err(err)?;
+            if c == 0 {
+                chart
+                    .configure_series_labels()
+                    .position(SeriesLabelPosition::LowerRight)
                     .background_style(WHITE.mix(0.85))
                     .border_style(BLACK)
                     .label_font(("sans-serif", 12))

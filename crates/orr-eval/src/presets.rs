@@ -9,7 +9,13 @@ pub fn paper() -> RecognizerConfig {
     RecognizerConfig::paper()
 }
 
-/// The preset the search recommends (`configs/tuned.toml`; evidence in docs/EVALUATION.md): the paper preset with
+/// The recommended preset, the default (`configs/recommended.toml`, [`RecognizerConfig::recommended`]).
+pub fn recommended() -> RecognizerConfig {
+    RecognizerConfig::recommended()
+}
+
+/// The second round's preset (it was `configs/tuned.toml`), fitted to the single calibrated person; kept for the
+/// sweep's comparison. The paper preset with
 ///
 /// - divisive normalisation of the attention map (`attention.normalization = "divisive"`, beyond the paper) with a
 ///   semi-saturation constant of 0.01, so the most attended object gets a full-strength stimulus even when the
@@ -44,13 +50,13 @@ pub fn tuned_fast() -> RecognizerConfig {
     c
 }
 
-/// The methods of the main evaluation, in table order: the field with the paper, the tuned and the fast tuned
-/// presets, then the four baselines.
+/// The methods of the main evaluation, in table order: the field with the recommended, the paper and the second
+/// round's (tuned) presets, then the four baselines.
 pub fn compared_methods() -> Vec<MethodSpec> {
     let mut m = vec![
+        MethodSpec::field("field (recommended)", recommended()),
         MethodSpec::field("field (paper)", paper()),
-        MethodSpec::field("field (tuned)", tuned()),
-        MethodSpec::field("field (fast)", tuned_fast()),
+        MethodSpec::field("field (tuned, round 2)", tuned()),
     ];
     m.extend(MethodSpec::baselines());
     m

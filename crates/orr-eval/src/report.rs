@@ -4,7 +4,10 @@ use std::fmt::Write as _;
 
 use orr_sim::conditions;
 
-use crate::{Estimate, Evaluation, PAPER_TABLE_II, Rate, Variant, condition_label};
+use crate::{
+    CurvePoint, Estimate, Evaluation, PAPER_TABLE_II, RECOMMENDED, Rate, Variant, baseline_curves, best_within,
+    condition_label,
+};
 
 fn pct(r: &Rate) -> String {
     format!("{:.1} [{:.1}, {:.1}]", 100.0 * r.p, 100.0 * r.lo, 100.0 * r.hi)
@@ -39,26 +42,58 @@ pub fn success_table(eval: &Evaluation) -> String {
     s
 }
 
+/// The headline: one row per condition, the paper's groups A and B (their success rates; the paper's robot acted on
+/// its first recognition), then each method's first recognised correct % with its Wilson interval and its median
+/// time to recognition.
+pub fn first_correct_table(eval: &Evaluation) -> String {
+    let mut s = String::from("| condition | paper A | paper B |");
+    for m in &eval.methods {
+        let _ = write!(s, " {m} |");
+    }
+    s.push_str("\n|---|---|---|");
+    s.push_str(&"---|".repeat(eval.methods.len()));
+    s.push('\n');
+    for (c, cond) in conditions().iter().enumerate() {
+        let (a, b) = PAPER_TABLE_II[c];
+        let _ = write!(s, "| {} | {a:.2} | {b:.2} |", condition_label(cond));
+        for m in 0..eval.methods.len() {
+            let cell = eval
+                .cell(m, c)
+                .map(|x| {
+                    let ttr = x.ttr_median.map_or("-".into(), |e| format!("{:.2}", e.value));
+                    format!("{} @ {ttr} s", pct(&x.first_correct))
+                })
+                .unwrap_or_default();
+            let _ = write!(s, " {cell} |");
+        }
+        s.push('\n');
+    }
+    s
+}
+
 /// Every metric: one row per condition and method.
 pub fn detail_table(eval: &Evaluation) -> String {
     let mut s = String::from(
-        "| condition | method | success % | first recognised correct % | recognised at all % | \
-         time to recognition median s | p90 s | wrong switches / trial |\n|---|---|---|---|---|---|---|---|\n",
+        "| condition | method | first recognised correct % | time to recognition median s | p90 s | \
+         wrong recognitions / trial | success at the end of the hold % | recognised at all % | asks % | \
+         wrong recognitions a question prevents / trial |\n|---|---|---|---|---|---|---|---|---|---|\n",
     );
     for (c, cond) in conditions().iter().enumerate() {
         for m in 0..eval.methods.len() {
             let Some(cell) = eval.cell(m, c) else { continue };
             let _ = writeln!(
                 s,
-                "| {} | {} | {} | {} | {} | {} | {} | {} |",
+                "| {} | {} | {} | {} | {} | {} | {} | {} | {:.1} | {:.2} |",
                 condition_label(cond),
                 cell.method,
-                pct(&cell.success),
                 pct(&cell.first_correct),
-                pct(&cell.recognised),
                 est(cell.ttr_median, 2),
                 est(cell.ttr_p90, 2),
                 est(cell.wrong_switches_mean, 2),
+                pct(&cell.success),
+                pct(&cell.recognised),
+                100.0 * cell.asked.p,
+                cell.wrong_prevented_per_trial,
             );
         }
     }
@@ -184,6 +219,104 @@ pub fn sweep_csv(variants: &[Variant]) -> String {
                 opt(c.wrong_switches_mean.map(|e| e.value)),
             );
         }
+    }
+    s
+}
+
+/// `curves.csv`: one row per curve, setting and condition.
+pub fn curves_csv(points: &[CurvePoint]) -> String {
+    let mut s = String::from(
+        "curve,setting,is_default,condition,trials,first_correct,first_correct_lo,first_correct_hi,ttr_median_s,\
+         success,recognised,wrong_per_trial,asked,wrong_prevented_per_trial\n",
+    );
+    for p in points {
+        for cell in &p.cells {
+            let wrong = cell.wrong_switches_mean.map(|e| e.value);
+            let _ = writeln!(
+                s,
+                "{},{},{},{},{},{:.6},{:.6},{:.6},{},{:.6},{:.6},{},{:.6},{:.6}",
+                csv_field(&p.curve),
+                csv_field(&p.setting),
+                p.is_default,
+                csv_field(&condition_label(&cell.condition)),
+                cell.first_correct.n,
+                cell.first_correct.p,
+                cell.first_correct.lo,
+                cell.first_correct.hi,
+                opt(cell.ttr_median.map(|e| e.value)),
+                cell.success.p,
+                cell.recognised.p,
+                opt(wrong),
+                cell.asked.p,
+                cell.wrong_prevented_per_trial,
+            );
+        }
+    }
+    s
+}
+
+/// The curves as a Markdown table: per condition and curve, each setting as `first correct % @ median TTR s`.
+pub fn curves_table(points: &[CurvePoint]) -> String {
+    let mut s = String::from(
+        "| condition | curve | settings: first recognised correct % @ median time to recognition s |\n|---|---|---|\n",
+    );
+    for (c, cond) in conditions().iter().enumerate() {
+        let mut curves: Vec<&str> = Vec::new();
+        for p in points {
+            if !curves.contains(&p.curve.as_str()) {
+                curves.push(&p.curve);
+            }
+        }
+        for curve in curves {
+            let cells: Vec<String> = points
+                .iter()
+                .filter(|p| p.curve == curve)
+                .map(|p| {
+                    let mark = if p.is_default { "**" } else { "" };
+                    let ttr = p.ttr_secs(c).map_or("-".into(), |t| format!("{t:.2}"));
+                    format!("{mark}{}: {:.1} @ {ttr}{mark}", p.setting, 100.0 * p.first_correct(c))
+                })
+                .collect();
+            let _ = writeln!(s, "| {} | {curve} | {} |", condition_label(cond), cells.join("; "));
+        }
+    }
+    s
+}
+
+/// The frontier verdict for the recommended preset (its default setting) in each condition: its point; whether it
+/// lies on or above every baseline's curve (each baseline's best first-correct at a TTR no greater than the
+/// preset's); the fastest baseline default's median TTR; and the best baseline-default first-correct.
+pub fn frontier_table(points: &[CurvePoint]) -> String {
+    let mut s = String::from(
+        "| condition | recommended: first correct % @ TTR s | best baseline at that TTR or faster (curve) | on or above every curve | fastest baseline default TTR s | best baseline default: first correct % (method @ TTR s) | ahead of every baseline default, within 0.2 s of the fastest |\n|---|---|---|---|---|---|---|\n",
+    );
+    let Some(rec) = points.iter().find(|p| p.curve == RECOMMENDED && p.is_default) else { return s };
+    let baselines = baseline_curves(points);
+    for (c, cond) in conditions().iter().enumerate() {
+        let Some(t) = rec.ttr_secs(c) else { continue };
+        let fc = rec.first_correct(c);
+        let (best_curve, best) = baselines
+            .iter()
+            .map(|b| (b.as_str(), best_within(points, b, c, t)))
+            .fold(("-", 0.0), |a, b| if b.1 > a.1 { b } else { a });
+        let defaults: Vec<&CurvePoint> =
+            points.iter().filter(|p| p.is_default && !p.curve.starts_with("field")).collect();
+        let fastest = defaults.iter().filter_map(|p| p.ttr_secs(c)).fold(f64::INFINITY, f64::min);
+        let top = defaults.iter().max_by(|a, b| a.first_correct(c).total_cmp(&b.first_correct(c)));
+        let (top_fc, top_label) = top.map_or((0.0, String::new()), |p| {
+            (p.first_correct(c), format!("{} @ {:.2}", p.curve, p.ttr_secs(c).unwrap_or(f64::NAN)))
+        });
+        let yes = |b: bool| if b { "yes" } else { "**no**" };
+        let _ = writeln!(
+            s,
+            "| {} | {:.1} @ {t:.2} | {:.1} ({best_curve}) | {} | {fastest:.2} | {:.1} ({top_label}) | {} |",
+            condition_label(cond),
+            100.0 * fc,
+            100.0 * best,
+            yes(fc >= best),
+            100.0 * top_fc,
+            yes(fc > top_fc && t <= fastest + 0.2 + 1e-9),
+        );
     }
     s
 }

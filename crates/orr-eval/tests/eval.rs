@@ -226,7 +226,7 @@ fn command_smoke_run_writes_tables_csv_and_plots() {
         .unwrap();
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let stdout = String::from_utf8(out.stdout).unwrap();
-    assert!(stdout.contains("| condition | paper A | paper B | field (paper) |"));
+    assert!(stdout.contains("| condition | paper A | paper B | field (recommended) | field (paper) |"));
     assert!(stdout.contains("| low / gazing | 66.67 | 41.67 |"));
     for f in ["table.md", "summary.csv", "ttr.csv", "success.png", "ttr.png"] {
         let meta = std::fs::metadata(dir.path().join(f)).unwrap();
@@ -244,4 +244,38 @@ fn ttr_csv_counts_every_recognised_reference_once() {
     let counted: usize = csv.lines().skip(1).map(|l| l.rsplit(',').next().unwrap().parse::<usize>().unwrap()).sum();
     let recognised: usize = eval.cells.iter().map(|c| c.ttr_secs.len()).sum();
     assert_eq!(counted, recognised);
+}
+
+#[test]
+fn command_smoke_curves_write_every_setting_and_the_frontier_verdict() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_orr-eval"))
+        .args(["curves", "--trials", "1", "--seed", "5", "--members", "2", "--out"])
+        .arg(dir.path())
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    for f in ["curves.md", "curves.csv", "curves.png"] {
+        assert!(std::fs::metadata(dir.path().join(f)).unwrap().len() > 0, "{f} is empty");
+    }
+    let csv = std::fs::read_to_string(dir.path().join("curves.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 1 + orr_eval::curve_methods().len() * 4);
+    let md = std::fs::read_to_string(dir.path().join("curves.md")).unwrap();
+    assert!(
+        md.starts_with("<!-- cargo run --release -p orr-eval -- curves --trials 1 --seed 5 --member-seed 1"),
+        "{md}"
+    );
+    let defaults = orr_eval::curve_methods().iter().filter(|(c, _, d, _)| *d && c == orr_eval::RECOMMENDED).count();
+    assert_eq!(defaults, 1, "the recommended preset is one point of its own curve");
+}
+
+#[test]
+fn family_members_differ_and_held_out_people_are_other_people() {
+    use orr_eval::Population;
+    let methods = vec![MethodSpec::Nearest(BaselineConfig::default())];
+    let run = |p: &Population| orr_eval::evaluate_on(p, &methods, 8, 1, &ProgressBar::hidden()).unwrap();
+    let a = run(&Population::family(4, 1));
+    assert_eq!(a, run(&Population::family(4, 1)), "the same seeds give the same people and trials");
+    assert_ne!(a, run(&Population::family(4, 2)), "another member seed gives other people");
+    assert!(orr_eval::evaluate_on(&Population::family(0, 1), &methods, 1, 1, &ProgressBar::hidden()).is_err());
 }

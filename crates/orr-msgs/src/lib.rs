@@ -508,7 +508,7 @@ impl<'a> IntoIterator for &'a ObjectList {
 /// configured person per tick. 72 bytes, alignment 8.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq, Default, ZeroCopySend)]
-#[type_name("orr::Referent.v1")]
+#[type_name("orr::Referent.v2")]
 pub struct Referent {
     /// Time of the tick: ns since the Unix epoch, `CLOCK_REALTIME`, the daemon's clock.
     pub stamp_ns: i64,
@@ -543,13 +543,16 @@ pub struct Referent {
     pub peak_y_m: f64,
     /// Field activation at the maximum, unitless (the field's own units).
     pub peak_u: f32,
+    /// 1: "this one or that one?" - the candidate and the runner-up have stayed close in evidence for the
+    /// configured time (`recognition.clarify_secs`); both are named by `candidate_id` and `runner_up_id`. Else 0.
+    pub clarify: u8,
     /// Reserved, zero.
-    pub _reserved0: [u8; 4],
+    pub _reserved0: [u8; 3],
 }
 
 impl Referent {
     /// The iceoryx2 type name.
-    pub const TYPE_NAME: &'static str = "orr::Referent.v1";
+    pub const TYPE_NAME: &'static str = "orr::Referent.v2";
 
     /// The recognised object's id, if any.
     #[must_use]
@@ -567,6 +570,16 @@ impl Referent {
     #[must_use]
     pub const fn runner_up(&self) -> Option<u32> {
         if self.has_runner_up != 0 { Some(self.runner_up_id) } else { None }
+    }
+
+    /// The two objects to ask about, `[candidate, runner-up]`, when `clarify` is set.
+    #[must_use]
+    pub const fn clarify_pair(&self) -> Option<[u32; 2]> {
+        if self.clarify != 0 && self.has_candidate != 0 && self.has_runner_up != 0 {
+            Some([self.candidate_id, self.runner_up_id])
+        } else {
+            None
+        }
     }
 
     /// See [`state_name`].
@@ -1143,7 +1156,8 @@ static LAYOUT: [TypeLayout; 6] = [
             field!(Referent, peak_x_m: f64, "f64"),
             field!(Referent, peak_y_m: f64, "f64"),
             field!(Referent, peak_u: f32, "f32"),
-            field!(Referent, _reserved0: [u8; 4], "u8[4]"),
+            field!(Referent, clarify: u8, "u8"),
+            field!(Referent, _reserved0: [u8; 3], "u8[3]"),
         ]
     ),
     type_layout!(
@@ -1320,8 +1334,9 @@ mod tests {
             assert!(version.parse::<u32>().is_ok_and(|v| v >= 1), "{constant}");
         }
         for t in layout() {
-            assert_eq!(t.type_name, format!("orr::{}.v1", t.name));
+            assert!(t.type_name.starts_with(&format!("orr::{}.v", t.name)), "{}", t.type_name);
         }
+        assert_eq!(Referent::TYPE_NAME, "orr::Referent.v2", "v2: byte 68 became `clarify`");
     }
 
     #[test]
@@ -1489,11 +1504,15 @@ mod tests {
             peak_x_m: 0.0,
             peak_y_m: 0.0,
             peak_u: 1.0,
-            _reserved0: [0; 4],
+            clarify: 1,
+            _reserved0: [0; 3],
         };
         assert_eq!(r.object(), Some(5));
         assert_eq!(r.candidate(), None);
         assert_eq!(r.runner_up(), Some(2));
+        assert_eq!(r.clarify_pair(), None, "no pair without a valid candidate");
+        r.has_candidate = 1;
+        assert_eq!(r.clarify_pair(), Some([9, 2]));
         assert_eq!(r.state_name(), Some("recognized"));
         r.state = 9;
         assert_eq!(r.state_name(), None);

@@ -11,6 +11,10 @@ Four behaviours, as in the paper's interaction:
 4. **Describe** the object: ``say`` a sentence with its label (and where it lies, seen from the
    robot).
 
+And one beyond the paper's four (its "closed-loop interaction"): **ask** instead of guessing. When
+the referent's ``clarify`` names two objects (they have stayed close in evidence for the configured
+``recognition.clarify_secs``), the robot says "Do you mean the A or the B?" once for that pair.
+
 When the referent falls back to ``idle`` the robot looks at the person again; a new recognised
 object is cued and described again. Objects and labels come from the daemon's ``<prefix>/objects``
 service (published by perception, e.g. ``examples/perception_publisher.py``), referents from
@@ -102,6 +106,15 @@ def describe(obj: Optional[ObjectEntry], object_id: int, robot_point: Tuple[floa
     return f"You mean the {name}, {where}."
 
 
+def question(a: Optional[ObjectEntry], a_id: int, b: Optional[ObjectEntry], b_id: int) -> str:
+    """The clarification question about two objects, by their labels."""
+
+    def name(obj: Optional[ObjectEntry], object_id: int) -> str:
+        return obj.label if obj is not None and obj.label else f"object {object_id}"
+
+    return f"Do you mean the {name(a, a_id)} or the {name(b, b_id)}?"
+
+
 class Robot:
     """The four behaviours' calls on a Furhat Remote API client, each logged to stdout; a failed
     call is reported and the behaviour goes on."""
@@ -155,6 +168,7 @@ class Behavior:
         self.greeted = False
         self.last_state: Optional[str] = None
         self.described: Optional[int] = None
+        self.asked: Optional[Tuple[int, int]] = None
         self.last_seen = 0.0
 
     def _object(self, object_id: int) -> Optional[ObjectEntry]:
@@ -170,6 +184,12 @@ class Behavior:
             print(f"behaviour: greet person {ref.person_id}", flush=True)
             self.robot.greet()
             self.greeted = True
+        pair = ref.clarify
+        if pair is not None and pair != self.asked and (pair[1], pair[0]) != self.asked:
+            sentence = question(self._object(pair[0]), pair[0], self._object(pair[1]), pair[1])
+            print(f"behaviour: ask about objects {pair[0]} and {pair[1]}: {sentence}", flush=True)
+            self.robot.say(sentence)
+            self.asked = pair
         if ref.state == "tracking" and self.last_state != "tracking":
             print(f"behaviour: track person {ref.person_id} (candidate {ref.candidate_id})", flush=True)
             self.robot.track_person()
@@ -191,7 +211,7 @@ class Behavior:
         elif ref.state == "idle" and self.last_state not in (None, "idle"):
             print(f"behaviour: person {ref.person_id} idle, look at them again", flush=True)
             self.robot.track_person()
-            self.described = None
+            self.described, self.asked = None, None
         self.last_state = ref.state
 
 

@@ -1,4 +1,4 @@
-//! `orr.RecognizerConfig`: the recogniser's configuration (the paper preset, or TOML).
+//! `orr.RecognizerConfig`: the recogniser's configuration (the recommended or the paper preset, or TOML).
 
 use orr_core::RecognizerConfig;
 use pyo3::prelude::*;
@@ -6,17 +6,24 @@ use pyo3::prelude::*;
 use crate::errors::config_err;
 use crate::params::PyFieldParams;
 
-/// The recogniser's configuration, validated: the paper preset or a TOML document's `[recognizer]` table.
+/// The recogniser's configuration, validated: the recommended preset (the default), the paper preset, or a TOML
+/// document's `[recognizer]` table.
 #[pyclass(name = "RecognizerConfig", module = "orr", frozen, eq)]
 #[derive(PartialEq)]
 pub struct PyRecognizerConfig(pub(crate) RecognizerConfig);
 
 #[pymethods]
 impl PyRecognizerConfig {
-    /// The paper preset.
+    /// The recommended preset (`configs/recommended.toml`), the default.
     #[new]
     fn new() -> Self {
-        Self(RecognizerConfig::paper())
+        Self(RecognizerConfig::default())
+    }
+
+    /// The recommended preset (`configs/recommended.toml`; docs/EVALUATION.md has the evidence).
+    #[staticmethod]
+    fn recommended() -> Self {
+        Self(RecognizerConfig::recommended())
     }
 
     /// The paper preset: Table I, with the choices the paper leaves open as docs/MODEL.md states them.
@@ -25,7 +32,8 @@ impl PyRecognizerConfig {
         Self(RecognizerConfig::paper())
     }
 
-    /// Reads a TOML file; its `[recognizer]` table (absent: the paper preset) is used, other tables are ignored.
+    /// Reads a TOML file; its `[recognizer]` table (absent: the recommended preset) is used, other tables are
+    /// ignored.
     #[staticmethod]
     fn from_toml(path: std::path::PathBuf) -> PyResult<Self> {
         let text = std::fs::read_to_string(&path)?;

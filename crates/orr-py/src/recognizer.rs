@@ -116,11 +116,11 @@ fn grid_copy<'py>(py: Python<'py>, rec: &Recognizer, values: &[f32]) -> PyResult
 
 #[pymethods]
 impl PyRecognizer {
-    /// A recogniser at time 0 with no objects and no persons; the paper preset unless `config` is given.
+    /// A recogniser at time 0 with no objects and no persons; the recommended preset unless `config` is given.
     #[new]
     #[pyo3(signature = (config = None))]
     fn new(config: Option<PyRef<'_, PyRecognizerConfig>>) -> PyResult<Self> {
-        let config = config.map_or_else(orr_core::RecognizerConfig::paper, |c| c.0.clone());
+        let config = config.map_or_else(orr_core::RecognizerConfig::default, |c| c.0.clone());
         Ok(Self { rec: Recognizer::new(config).map_err(config_err)? })
     }
 

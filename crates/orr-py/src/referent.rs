@@ -58,6 +58,13 @@ impl PyReferent {
         self.0.ambiguity
     }
 
+    /// "This one or that one?": `(candidate, runner_up)` once the two have stayed close in evidence for the
+    /// configured time (`recognition.clarify_secs`), else None. A robot can ask instead of acting on a guess.
+    #[getter]
+    fn clarify(&self) -> Option<(u32, u32)> {
+        self.0.clarify.map(|[a, b]| (a, b))
+    }
+
     /// Centre `(x, y)` of the field's most active unit, metres (table frame).
     #[getter]
     fn peak(&self) -> (f64, f64) {
@@ -87,7 +94,7 @@ impl PyReferent {
         let id = |v: Option<u32>| v.map_or_else(|| "None".to_owned(), |v| v.to_string());
         format!(
             "Referent(person_id={}, state='{}', object_id={}, candidate_id={}, streak={}, confidence={:.3}, \
-             ambiguity={:.3}, peak=({:.3}, {:.3}))",
+             ambiguity={:.3}, clarify={}, peak=({:.3}, {:.3}))",
             r.person_id,
             r.state.as_str(),
             id(r.object_id),
@@ -95,6 +102,7 @@ impl PyReferent {
             r.streak,
             r.confidence,
             r.ambiguity,
+            r.clarify.map_or_else(|| "None".to_owned(), |[a, b]| format!("({a}, {b})")),
             r.peak_x_m,
             r.peak_y_m
         )

@@ -183,7 +183,7 @@ def test_a_camera_ray_reaches_the_table_and_the_recognizer() -> None:
     hit = table_ray.hit_table()
     assert hit is not None and hit == pytest.approx((1.5, 0.5))
     assert Ray.new((0, 0, 1), (0, 0, 1)).hit_table() is None
-    rec = orr.Recognizer()
+    rec = orr.Recognizer(orr.RecognizerConfig.paper())
     rec.set_objects([orr.Object(2, 1.5, 0.5, 0.04)])
     for _ in range(6):
         rec.observe_pointing_ray(*table_ray)

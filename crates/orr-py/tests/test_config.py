@@ -9,9 +9,16 @@ import pytest
 import orr
 
 
+def test_the_default_is_the_recommended_preset_and_the_shipped_file() -> None:
+    c = orr.RecognizerConfig()
+    assert c == orr.RecognizerConfig.recommended() != orr.RecognizerConfig.paper()
+    assert orr.Recognizer().config == c
+    path = Path(__file__).resolve().parents[3] / "configs" / "recommended.toml"
+    assert orr.RecognizerConfig.from_toml(path) == c
+
+
 def test_paper_preset() -> None:
     c = orr.RecognizerConfig.paper()
-    assert c == orr.RecognizerConfig()
     assert c.dt == 0.1
     assert c.modalities == ["gaze", "pointing"]
     assert (c.width_m, c.depth_m, c.cell_size_m) == (2.0, 1.0, 0.05)
@@ -27,14 +34,14 @@ def test_toml_round_trips() -> None:
     assert orr.RecognizerConfig.from_toml_str(text) == c
 
 
-def test_missing_recognizer_table_is_the_paper_preset_and_other_tables_are_ignored() -> None:
-    assert orr.RecognizerConfig.from_toml_str('[daemon]\nanything = "goes"\n') == orr.RecognizerConfig.paper()
+def test_missing_recognizer_table_is_the_default_and_other_tables_are_ignored() -> None:
+    assert orr.RecognizerConfig.from_toml_str('[daemon]\nanything = "goes"\n') == orr.RecognizerConfig()
 
 
 def test_values_override_the_preset() -> None:
     c = orr.RecognizerConfig.from_toml_str("[recognizer]\ndt_secs = 0.05\nmax_persons = 2\n")
     assert (c.dt, c.max_persons) == (0.05, 2)
-    assert c != orr.RecognizerConfig.paper()
+    assert c != orr.RecognizerConfig()
 
 
 def test_unknown_key_is_a_config_error_naming_it() -> None:

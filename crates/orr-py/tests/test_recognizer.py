@@ -14,7 +14,7 @@ BALL = orr.Object(2, 1.50, 0.50, 0.04, label="ball")
 
 
 def recognizer(config: orr.RecognizerConfig | None = None) -> orr.Recognizer:
-    rec = orr.Recognizer(config)
+    rec = orr.Recognizer(config or orr.RecognizerConfig.paper())
     rec.set_objects([CUBE, BALL])
     return rec
 

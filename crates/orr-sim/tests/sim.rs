@@ -518,3 +518,50 @@ mod properties {
         }
     }
 }
+
+#[test]
+fn family_members_are_drawn_within_their_ranges_and_are_reproducible() {
+    use orr_sim::PersonFamily;
+    let family = PersonFamily::default();
+    family.validate().unwrap();
+    let members: Vec<_> = (0..50).map(|seed| family.member(seed)).collect();
+    assert_eq!(family.member(7), members[7]);
+    for m in &members {
+        let p = &m.params;
+        p.validate().unwrap();
+        for ratio in [p.head_yaw_ratio, p.head_pitch_ratio] {
+            assert!((0.60..=0.95).contains(&ratio), "{ratio}");
+        }
+        for (a, b) in [(p.pointing_bias_left_rad, p.pointing_bias_up_rad), (p.gaze_bias_left_rad, p.gaze_bias_up_rad)] {
+            assert!(a.hypot(b) <= 5_f64.to_radians() + 1e-12);
+        }
+        let noise = p.pointing_sigma_rad / PersonParams::default().pointing_sigma_rad;
+        assert!((1.0..=2.0).contains(&noise), "{noise}");
+        assert!((0.80..=0.95).contains(&p.keep_probability));
+        assert!((0.7..=1.3).contains(&m.person_x_m) && (-0.35..=-0.15).contains(&m.person_y_m));
+    }
+    let spread = |f: &dyn Fn(&orr_sim::Member) -> f64| {
+        let v: Vec<f64> = members.iter().map(f).collect();
+        v.iter().copied().fold(f64::MIN, f64::max) - v.iter().copied().fold(f64::MAX, f64::min)
+    };
+    assert!(spread(&|m| m.params.head_yaw_ratio) > 0.25, "the members differ");
+    assert!(spread(&|m| m.person_x_m) > 0.4);
+    let bad = PersonFamily { head_ratio: [0.9, 0.6], ..PersonFamily::default() };
+    assert!(bad.validate().is_err());
+}
+
+#[test]
+fn a_gaze_bias_turns_the_head_ray() {
+    let base = PersonParams::noiseless();
+    let biased = PersonParams { gaze_bias_left_rad: 3_f64.to_radians(), ..base.clone() };
+    let gaze = |p: PersonParams| {
+        let mut person = Person::new(p, Scene::paper(Sparsity::High), 1).unwrap();
+        person.set_target(1, 0).unwrap();
+        let mut cues = Vec::new();
+        person.poll(2_000_000_000, &mut cues);
+        cues.into_iter().rev().find(|c| c.modality == SimModality::Gaze).unwrap().direction
+    };
+    let (a, b) = (gaze(base), gaze(biased));
+    let yaw = |d: [f64; 3]| (-d[0]).atan2(d[1]);
+    assert!((yaw(b) - yaw(a) - 3_f64.to_radians()).abs() < 1e-9, "positive turns the ray to the person's left");
+}

@@ -20,17 +20,26 @@ fn the_paper_preset_holds_table_one() {
 }
 
 #[test]
-fn toml_round_trips_and_the_shipped_preset_is_the_default() {
+fn toml_round_trips_and_the_shipped_presets_are_the_code() {
     let c = RecognizerConfig::paper();
     assert_eq!(RecognizerConfig::from_toml_str(&c.to_toml_string()).unwrap(), c);
-    assert_eq!(RecognizerConfig::from_toml_str("").unwrap(), c, "no [recognizer] table means the paper preset");
     assert_eq!(RecognizerConfig::from_toml_str(&shipped()).unwrap(), c, "configs/paper.toml is the paper preset");
+    let r = RecognizerConfig::recommended();
+    assert_eq!(RecognizerConfig::default(), r, "the default is the recommended preset");
+    assert_ne!(r, c);
+    assert_eq!(RecognizerConfig::from_toml_str(&r.to_toml_string()).unwrap(), r);
+    assert_eq!(RecognizerConfig::from_toml_str("").unwrap(), r, "no [recognizer] table means the default");
+    let recommended =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../configs/recommended.toml")).unwrap();
+    assert_eq!(RecognizerConfig::from_toml_str(&recommended).unwrap(), r, "configs/recommended.toml is the code");
+    let doc: toml::Table = toml::from_str(&recommended).unwrap();
+    assert_eq!(doc.keys().collect::<Vec<_>>(), ["recognizer"], "only a [recognizer] table: the daemon fills [daemon]");
 }
 
 #[test]
 fn bad_configs_name_the_key_and_the_reason() {
     let err = RecognizerConfig::from_toml_str("[recognizer.field]\ntau_secs = -1.0\n").unwrap_err();
-    assert_eq!(err.to_string(), "recognizer.field tau_secs must be finite and > 0 s, got -1");
+    assert_eq!(err.to_string(), "recognizer.field.tau_secs: tau_secs must be finite and > 0 s, got -1");
     assert!(
         matches!(&err, ConfigError::Rejected { source: DnfError::InvalidParameter { name: "tau_secs", .. }, .. }),
         "the field library's error is kept as the source: {err:?}"
@@ -40,7 +49,8 @@ fn bad_configs_name_the_key_and_the_reason() {
     let err = RecognizerConfig::from_toml_str("[recognizer]\nbogus = 1\n").unwrap_err();
     assert!(matches!(&err, ConfigError::Parse(m) if m.contains("bogus")), "{err}");
     let err = RecognizerConfig::from_toml_str("[recognizer.table]\ncell_size_m = 0.03\n").unwrap_err();
-    assert!(err.to_string().starts_with("recognizer.table width_m = 2 m is not a whole number"), "{err}");
+    assert!(err.to_string().starts_with("recognizer.table: width_m = 2 m is not a whole number"), "{err}");
+    assert!(matches!(&err, ConfigError::Rejected { .. }), "{err:?}");
     let err = RecognizerConfig::from_toml_str("[recognizer.recognition]\nn_consecutive = 0\n").unwrap_err();
     assert_eq!(err.to_string(), "recognizer.recognition.n_consecutive must be >= 1, got 0");
     let two_gazes = "[[recognizer.modalities]]\nname = \"gaze\"\nvariance_m2 = 0.03\n\n[[recognizer.modalities]]\nname = \"gaze\"\nvariance_m2 = 0.06\n";

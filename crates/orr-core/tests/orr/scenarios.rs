@@ -1,4 +1,5 @@
-//! Scenario tests on the recogniser with the paper preset: the behaviour the paper claims, tick by tick.
+//! Scenario tests on the recogniser: the behaviour the paper claims, tick by tick, with the paper preset and with
+//! the default (recommended) one.
 
 use orr_core::{
     Cue, CueError, GAZE, Object, POINTING, Ray, Recognizer, RecognizerConfig, Referent, State, gaze_ray_from_head_pose,
@@ -12,9 +13,20 @@ fn objects(low_sparsity: bool) -> Vec<Object> {
 }
 
 fn recognizer(low_sparsity: bool) -> Recognizer {
-    let mut rec = Recognizer::new(RecognizerConfig::paper()).unwrap();
+    recognizer_with(RecognizerConfig::paper(), low_sparsity)
+}
+
+fn recognizer_with(config: RecognizerConfig, low_sparsity: bool) -> Recognizer {
+    let mut rec = Recognizer::new(config).unwrap();
     rec.set_objects(&objects(low_sparsity)).unwrap();
     rec
+}
+
+/// The presets the behavioural scenarios hold for: name, config, and the ticks within which steady pointing is
+/// recognised: the paper's fast field (tau 0.2 s, n = 3) in 5; the recommended one in 9, its slower field (tau
+/// 0.5 s) rising from a lower resting level (h -0.35) to threshold in about 0.9 s even on clean cues.
+fn presets() -> [(&'static str, RecognizerConfig, usize); 2] {
+    [("paper", RecognizerConfig::paper(), 5), ("default", RecognizerConfig::default(), 9)]
 }
 
 fn centre(rec: &Recognizer, id: u32) -> (f64, f64) {
@@ -40,22 +52,32 @@ fn ticks_to_recognise(rec: &mut Recognizer, cues: &[(usize, (f64, f64))], id: u3
 }
 
 #[test]
-fn steady_pointing_is_recognised_within_five_ticks() {
-    let mut rec = recognizer(false);
-    let a = centre(&rec, 2);
-    let first = tick(&mut rec, &[(POINTING, a), (GAZE, a)]);
-    assert_eq!(first.state, State::Tracking, "one tick is not enough: {first:?}");
-    // Two ticks for the peak to cross threshold, then n = 3 consecutive selections.
-    let n = ticks_to_recognise(&mut rec, &[(POINTING, a), (GAZE, a)], 2, 10).unwrap() + 1;
-    assert!(n <= 5, "recognised after {n} ticks");
-    let r = tick(&mut rec, &[(POINTING, a), (GAZE, a)]);
-    assert!(r.confidence > 0.5 && r.streak >= 3, "{r:?}");
-    assert!((r.peak_x_m - a.0).abs() <= 0.05 && (r.peak_y_m - a.1).abs() <= 0.05);
+fn steady_pointing_is_recognised_within_the_stated_ticks() {
+    for (name, config, limit) in presets() {
+        let n_consecutive = config.recognition.n_consecutive;
+        let mut rec = recognizer_with(config, false);
+        let a = centre(&rec, 2);
+        let first = tick(&mut rec, &[(POINTING, a), (GAZE, a)]);
+        assert_eq!(first.state, State::Tracking, "{name}: one tick is not enough: {first:?}");
+        // Ticks for the peak to cross threshold, then n consecutive selections.
+        let n = ticks_to_recognise(&mut rec, &[(POINTING, a), (GAZE, a)], 2, 10).unwrap() + 1;
+        assert!(n <= limit, "{name}: recognised after {n} ticks");
+        let r = tick(&mut rec, &[(POINTING, a), (GAZE, a)]);
+        assert!(r.confidence > 0.5 && r.streak >= n_consecutive, "{name}: {r:?}");
+        assert!((r.peak_x_m - a.0).abs() <= 0.05 && (r.peak_y_m - a.1).abs() <= 0.05);
+        assert_eq!(r.clarify, None, "{name}: a clear reference raises no question: {r:?}");
+    }
 }
 
 #[test]
 fn turning_to_another_object_is_recognised_and_needs_n_selections() {
-    let mut rec = recognizer(false);
+    for (name, config, _) in presets() {
+        turning(name, config);
+    }
+}
+
+fn turning(name: &str, config: RecognizerConfig) {
+    let mut rec = recognizer_with(config, false);
     let (a, b) = (centre(&rec, 1), centre(&rec, 3));
     ticks_to_recognise(&mut rec, &[(POINTING, a), (GAZE, a)], 1, 10).unwrap();
     for _ in 0..30 {
@@ -63,15 +85,15 @@ fn turning_to_another_object_is_recognised_and_needs_n_selections() {
     }
     // The person turns to B. For the first ticks A stays recognised while B's streak builds.
     let r = tick(&mut rec, &[(POINTING, b), (GAZE, b)]);
-    assert_eq!((r.state, r.object_id), (State::Recognized, Some(1)), "one tick never switches: {r:?}");
+    assert_eq!((r.state, r.object_id), (State::Recognized, Some(1)), "{name}: one tick never switches: {r:?}");
     let n = ticks_to_recognise(&mut rec, &[(POINTING, b), (GAZE, b)], 3, 30).unwrap();
-    assert!(n <= 10, "switched after {n} more ticks");
+    assert!(n <= 10, "{name}: switched after {n} more ticks");
 }
 
 #[test]
 fn a_glance_of_0_3_s_at_another_object_does_not_flip_the_result() {
-    for low in [false, true] {
-        let mut rec = recognizer(low);
+    for ((name, config, _), low) in presets().into_iter().flat_map(|p| [(p.clone(), false), (p, true)]) {
+        let mut rec = recognizer_with(config, low);
         let (a, b) = (centre(&rec, 3), centre(&rec, 4));
         ticks_to_recognise(&mut rec, &[(POINTING, a), (GAZE, a)], 3, 10).unwrap();
         for _ in 0..10 {
@@ -79,29 +101,30 @@ fn a_glance_of_0_3_s_at_another_object_does_not_flip_the_result() {
         }
         for _ in 0..3 {
             let r = tick(&mut rec, &[(POINTING, a), (GAZE, b)]);
-            assert_eq!(r.object_id, Some(3), "low sparsity {low}: glance flipped the result: {r:?}");
+            assert_eq!(r.object_id, Some(3), "{name}, low sparsity {low}: glance flipped the result: {r:?}");
         }
         for _ in 0..10 {
             let r = tick(&mut rec, &[(POINTING, a), (GAZE, a)]);
-            assert_eq!((r.state, r.object_id), (State::Recognized, Some(3)), "low sparsity {low}: {r:?}");
+            assert_eq!((r.state, r.object_id), (State::Recognized, Some(3)), "{name}, low sparsity {low}: {r:?}");
         }
     }
 }
 
 #[test]
 fn two_objects_5_cm_apart_are_told_apart_by_pointing() {
-    for (target, other) in [(1, 2), (2, 1), (3, 4), (4, 3)] {
-        let mut rec = recognizer(true);
+    let cases = [(1, 2), (2, 1), (3, 4), (4, 3)];
+    for ((name, config, _), (target, other)) in presets().into_iter().flat_map(|p| cases.map(|c| (p.clone(), c))) {
+        let mut rec = recognizer_with(config, true);
         let t = centre(&rec, target);
         let first = (0..10)
             .map(|_| tick(&mut rec, &[(POINTING, t), (GAZE, t)]))
             .find(|r| r.state == State::Recognized)
-            .unwrap_or_else(|| panic!("object {target} not recognised next to {other}"));
-        assert_eq!(first.object_id, Some(target), "{first:?}");
+            .unwrap_or_else(|| panic!("{name}: object {target} not recognised next to {other}"));
+        assert_eq!(first.object_id, Some(target), "{name}: {first:?}");
         assert_eq!(
             first.runner_up_id,
             Some(other),
-            "while they compete, the 5 cm neighbour is the runner-up: {first:?}"
+            "{name}: while they compete, the 5 cm neighbour is the runner-up: {first:?}"
         );
         for _ in 0..20 {
             assert_eq!(tick(&mut rec, &[(POINTING, t), (GAZE, t)]).object_id, Some(target), "stays on {target}");
@@ -111,11 +134,37 @@ fn two_objects_5_cm_apart_are_told_apart_by_pointing() {
 
 #[test]
 fn gaze_alone_works_at_15_cm_spacing() {
-    for target in 1..=4 {
-        let mut rec = recognizer(false);
+    for ((name, config, _), target) in presets().into_iter().flat_map(|p| [1, 2, 3, 4].map(|t| (p.clone(), t))) {
+        let mut rec = recognizer_with(config, false);
         let t = centre(&rec, target);
-        assert!(ticks_to_recognise(&mut rec, &[(GAZE, t)], target, 10).is_some(), "gaze at {target}");
+        assert!(ticks_to_recognise(&mut rec, &[(GAZE, t)], target, 10).is_some(), "{name}: gaze at {target}");
     }
+}
+
+#[test]
+fn the_clarification_names_both_objects_of_a_tie_and_stays_silent_on_a_clear_reference() {
+    let config = RecognizerConfig::default();
+    let clarify_ticks = (config.recognition.clarify_secs / config.dt_secs).round() as usize;
+    assert!(clarify_ticks >= 1, "the default asks");
+    // A tie: pointing at object 1, gaze at its 5 cm neighbour 2 (low sparsity), cue for cue.
+    let mut rec = recognizer_with(config.clone(), true);
+    let (a, b) = (centre(&rec, 1), centre(&rec, 2));
+    let tie = (0..30).map(|_| tick(&mut rec, &[(POINTING, a), (GAZE, b)])).collect::<Vec<_>>();
+    let asked = tie.iter().find(|r| r.clarify.is_some()).unwrap_or_else(|| panic!("never asked: {tie:?}"));
+    let mut pair = asked.clarify.unwrap();
+    pair.sort_unstable();
+    assert_eq!(pair, [1, 2], "both candidates are named: {asked:?}");
+    assert!(asked.ambiguity >= config.recognition.clarify_ambiguity as f32, "{asked:?}");
+    let first = tie.iter().position(|r| r.clarify.is_some()).unwrap();
+    assert!(first >= clarify_ticks, "it waits for clarify_secs before asking: tick {first}");
+    // A clear reference at the same objects: pointing and gaze agree on object 1.
+    let mut rec = recognizer_with(config.clone(), true);
+    let clear = (0..30).map(|_| tick(&mut rec, &[(POINTING, a), (GAZE, a)])).collect::<Vec<_>>();
+    assert!(clear.iter().all(|r| r.clarify.is_none()), "{clear:?}");
+    assert_eq!(clear.last().unwrap().object_id, Some(1));
+    // With clarify_secs = 0 (the paper) the tie raises no question.
+    let mut rec = recognizer(true);
+    assert!((0..30).all(|_| tick(&mut rec, &[(POINTING, a), (GAZE, b)]).clarify.is_none()));
 }
 
 #[test]

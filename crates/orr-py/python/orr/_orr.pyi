@@ -199,9 +199,12 @@ _Vec3 = Tuple[float, float, float]
 
 @final
 class RecognizerConfig:
-    """The recogniser's configuration, validated: the paper preset or a TOML document's ``[recognizer]`` table."""
+    """The recogniser's configuration, validated: the recommended preset (the default, ``configs/recommended.toml``),
+    the paper preset (``paper()``, Table I), or a TOML document's ``[recognizer]`` table."""
 
     def __new__(cls) -> RecognizerConfig: ...
+    @staticmethod
+    def recommended() -> RecognizerConfig: ...
     @staticmethod
     def paper() -> RecognizerConfig: ...
     @staticmethod
@@ -269,6 +272,10 @@ class Referent:
     def confidence(self) -> float: ...
     @property
     def ambiguity(self) -> float: ...
+    @property
+    def clarify(self) -> Optional[Tuple[int, int]]:
+        """``(candidate, runner_up)`` once the two have stayed close in evidence for ``recognition.clarify_secs``
+        (ask "this one or that one?"), else None."""
     @property
     def peak(self) -> Tuple[float, float]: ...
     @property

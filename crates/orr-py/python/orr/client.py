@@ -108,6 +108,8 @@ class DaemonReferent:
     ambiguity: float
     peak: Tuple[float, float]
     peak_value: float
+    clarify: Optional[Tuple[int, int]] = None
+    """``(candidate, runner_up)`` when the recogniser asks "this one or that one?", else None."""
 
     @staticmethod
     def from_msg(msg: msgs.Referent) -> "DaemonReferent":
@@ -125,6 +127,7 @@ class DaemonReferent:
             ambiguity=float(msg.ambiguity),
             peak=(float(msg.peak_x_m), float(msg.peak_y_m)),
             peak_value=float(msg.peak_u),
+            clarify=msg.clarify_pair,
         )
 
     @property

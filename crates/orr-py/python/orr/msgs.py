@@ -534,7 +534,8 @@ class Referent(ctypes.Structure):
     (recognised object), ``candidate_id`` (currently selected object), ``streak`` (ticks the
     candidate has been selected), ``confidence`` (0..1), ``ambiguity`` (0 clear..1 tie),
     ``runner_up_id``, ``peak_x_m`` / ``peak_y_m`` (field maximum, table frame, m), ``peak_u``
-    (activation at the maximum).
+    (activation at the maximum), ``clarify`` (1: ask "this one or that one?" about the candidate
+    and the runner-up).
     """
 
     _fields_ = [
@@ -554,7 +555,8 @@ class Referent(ctypes.Structure):
         ("peak_x_m", ctypes.c_double),
         ("peak_y_m", ctypes.c_double),
         ("peak_u", ctypes.c_float),
-        ("_reserved0", ctypes.c_uint8 * 4),
+        ("clarify", ctypes.c_uint8),
+        ("_reserved0", ctypes.c_uint8 * 3),
     ]
 
     stamp_ns: int
@@ -573,11 +575,12 @@ class Referent(ctypes.Structure):
     peak_x_m: float
     peak_y_m: float
     peak_u: float
+    clarify: int
 
     @staticmethod
     def type_name() -> str:
         """The iceoryx2 type name."""
-        return "orr::Referent.v1"
+        return "orr::Referent.v2"
 
     @property
     def object(self) -> Optional[int]:
@@ -595,6 +598,13 @@ class Referent(ctypes.Structure):
         return int(self.runner_up_id) if self.has_runner_up else None
 
     @property
+    def clarify_pair(self) -> Optional[Tuple[int, int]]:
+        """``(candidate, runner_up)`` to ask about ("this one or that one?"), or None."""
+        if self.clarify and self.has_candidate and self.has_runner_up:
+            return (int(self.candidate_id), int(self.runner_up_id))
+        return None
+
+    @property
     def state_name(self) -> str:
         """ "idle", "tracking" or "recognized" (``"unknown(N)"`` for a value this version lacks)."""
         return state_name(self.state) or f"unknown({self.state})"
@@ -604,7 +614,8 @@ class Referent(ctypes.Structure):
             f"Referent(tick={self.tick}, person_id={self.person_id}, state={self.state_name}, "
             f"object={self.object}, candidate={self.candidate}, streak={self.streak}, "
             f"confidence={self.confidence:.3f}, ambiguity={self.ambiguity:.3f}, "
-            f"runner_up={self.runner_up}, peak=({self.peak_x_m:.3f}, {self.peak_y_m:.3f}, "
+            f"runner_up={self.runner_up}, clarify={self.clarify_pair}, "
+            f"peak=({self.peak_x_m:.3f}, {self.peak_y_m:.3f}, "
             f"{self.peak_u:.3f}))"
         )
 

@@ -365,10 +365,13 @@ REFERENT_FIELDS = (
     "ambiguity",
     "peak",
     "peak_value",
+    "clarify",
 )
 
 
 def _get(ref: Any, name: str) -> Any:
+    if name == "clarify":  # absent from referents of before the clarification: no question
+        return ref.get(name) if isinstance(ref, Mapping) else getattr(ref, name, None)
     return ref[name] if isinstance(ref, Mapping) else getattr(ref, name)
 
 
@@ -376,14 +379,17 @@ def referent_dict(ref: Any, objects: Optional[ObjectTable] = None) -> Dict[str, 
     """Every field of the daemon's referent (an ``orr.client.DaemonReferent`` or a dict with its
     keys) as a JSON-ready dict: ``tick``, ``stamp_ns``, ``person_id``, ``state`` (``"idle"``,
     ``"tracking"``, ``"recognized"``), ``object_id``, ``candidate_id``, ``runner_up_id`` (null when
-    not valid), ``streak``, ``confidence``, ``ambiguity``, ``peak`` ``[x, y]`` and ``peak_value``;
-    plus ``label`` and ``position`` ``[x, y]`` of the recognised object when ``objects`` knows it
+    not valid), ``streak``, ``confidence``, ``ambiguity``, ``peak`` ``[x, y]``, ``peak_value`` and
+    ``clarify`` (``[candidate, runner_up]`` when the recogniser asks "this one or that one?", else
+    null); plus ``label`` and ``position`` ``[x, y]`` of the recognised object when ``objects`` knows it
     (else null)."""
     d: Dict[str, Any] = {}
     for name in REFERENT_FIELDS:
         v = _get(ref, name)
         if name == "peak":
             v = [float(v[0]), float(v[1])]
+        elif name == "clarify":
+            v = [int(v[0]), int(v[1])] if v is not None else None
         elif name in ("confidence", "ambiguity", "peak_value"):
             v = float(v)
         elif v is not None and name != "state":
