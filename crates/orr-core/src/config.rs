@@ -267,11 +267,11 @@ impl RecognizerConfig {
     /// the evaluation on a family of simulated people supports (docs/EVALUATION.md, docs/MODEL.md "Beyond the
     /// paper"):
     ///
-    /// - divisive normalisation of the attention map (semi-saturation 0.01) and a lower resting level `h` -0.35:
+    /// - divisive normalisation of the attention map (semi-saturation 0.01) and a lower resting level `h` -0.45:
     ///   the most attended object gets a full-strength stimulus even when the undershooting head puts the gaze
     ///   hits beyond it, and a peak needs its input instead of sustaining itself on the first, often wrong, object;
-    /// - `tau_secs` 0.5 and `n_consecutive` 1: the slower field integrates the noisy cues itself, so the
-    ///   n-consecutive rule on top of it only adds delay;
+    /// - `tau_secs` 0.3 and `n_consecutive` 1: the field integrates the noisy cues itself (the lower resting level
+    ///   is its evidence threshold), so the n-consecutive rule on top of it only adds delay;
     /// - hit-point variances derived from each ray's length and incidence, gaze floored at 0.06 m^2 (the text's
     ///   "gaze is the broader one"), pointing at Table I's 0.06 m^2;
     /// - the clarification on: after 0.3 s of two objects close in evidence (ambiguity >= 0.5) the referent
@@ -280,8 +280,8 @@ impl RecognizerConfig {
         let mut c = Self::paper();
         c.attention.normalization = Normalization::Divisive;
         c.attention.semi_saturation = 0.01;
-        c.field.h = -0.35;
-        c.field.tau_secs = 0.5;
+        c.field.h = -0.45;
+        c.field.tau_secs = 0.3;
         c.recognition.n_consecutive = 1;
         c.recognition.clarify_secs = 0.3;
         c.modalities[GAZE].variance_m2 = 0.06;

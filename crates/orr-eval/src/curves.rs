@@ -38,22 +38,26 @@ pub const RECOMMENDED: &str = "field (recommended)";
 
 /// The swept settings: `(curve, setting, is_default, method)`.
 ///
-/// - the field with the recommended preset: `tau_secs` and `n_consecutive` (its time constant and decision rule);
+/// - the field with the recommended preset: `tau_secs` (its time constant) and `h` (its resting level, the evidence
+///   a peak needs: its decision rule), and the recommended point with `n_consecutive` 3;
 /// - the field with the paper preset: `n_consecutive`;
 /// - nearest, angle and vote: `n`;
 /// - Bayes: the threshold, at three stickinesses (`switch_per_tick`).
 pub fn curve_methods() -> Vec<(String, String, bool, MethodSpec)> {
     let mut out = Vec::new();
     let rec = presets::recommended();
-    for tau in [0.2, 0.3, 0.4, 0.5, 0.6, 0.8] {
-        for n in [1, 3] {
+    for tau in [0.2, 0.3, 0.4, 0.5] {
+        for h in [-0.35, -0.45, -0.5] {
             let mut c = rec.clone();
             c.field.tau_secs = tau;
-            c.recognition.n_consecutive = n;
+            c.field.h = h;
             let is_default = c == rec;
-            out.push(field_point(RECOMMENDED, format!("tau {tau} s, n {n}"), is_default, c));
+            out.push(field_point(RECOMMENDED, format!("tau {tau} s, h {h}"), is_default, c));
         }
     }
+    let mut n3 = rec.clone();
+    n3.recognition.n_consecutive = 3;
+    out.push(field_point(RECOMMENDED, "tau 0.3 s, h -0.45, n 3".into(), false, n3));
     for n in [1, 2, 3, 5] {
         let mut c = RecognizerConfig::paper();
         c.recognition.n_consecutive = n;
