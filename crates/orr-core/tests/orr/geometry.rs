@@ -1,6 +1,8 @@
 //! Ray-plane intersection outcomes, transforms, and the builders for the paper's cue sources.
 
-use orr_core::{CueError, Ray, RigidTransform, derived_variance_m2, gaze_ray_from_head_pose, pointing_ray};
+use orr_core::{
+    CueError, Ray, RigidTransform, compensate_undershoot, derived_variance_m2, gaze_ray_from_head_pose, pointing_ray,
+};
 
 #[test]
 fn a_downward_ray_hits_the_table_where_expected() {
@@ -63,4 +65,22 @@ fn derived_variance_grows_with_distance_and_grazing_incidence() {
     assert!((near_steep - 0.0025).abs() < 1e-12, "0.5 m x 0.1 rad, straight down: {near_steep}");
     assert!(far_steep > 8.0 * near_steep);
     assert!(near_grazing > 10.0 * near_steep);
+}
+
+#[test]
+fn undershoot_compensation_turns_a_head_ray_back_onto_its_target() {
+    // Eye above the near edge, the robot's face across the table, a target on it. A head that makes 69 % of the
+    // gaze shift from the robot toward the target (in yaw and pitch) points beyond the target; gain 1 / 0.69 undoes it.
+    let (eye, robot, target) = ([1.0, -0.25, 0.85], [1.0, 1.25, 0.40], [1.3, 0.45, 0.0]);
+    let angles = |d: [f64; 3]| ((-d[0]).atan2(d[1]), d[2].atan2(d[0].hypot(d[1])));
+    let sub = |a: [f64; 3], b: [f64; 3]| [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
+    let (rest, aim) = (angles(sub(robot, eye)), angles(sub(target, eye)));
+    let head = (rest.0 + 0.69 * (aim.0 - rest.0), rest.1 + 0.69 * (aim.1 - rest.1));
+    let direction = [-head.0.sin() * head.1.cos(), head.0.cos() * head.1.cos(), head.1.sin()];
+    let ray = Ray::new(eye, direction).unwrap();
+    let raw = ray.hit_table().unwrap();
+    assert!(raw.y_m > target[1] + 0.2, "the undershooting head looks beyond the target: {raw:?}");
+    let fixed = compensate_undershoot(&ray, robot, 1.0 / 0.69).hit_table().unwrap();
+    assert!((fixed.x_m - target[0]).abs() < 1e-9 && (fixed.y_m - target[1]).abs() < 1e-9, "{fixed:?}");
+    assert_eq!(compensate_undershoot(&ray, robot, 1.0), ray, "gain 1 is off");
 }

@@ -356,3 +356,25 @@ fn n_selections_mean_n_ticks_of_field_time_whatever_the_event_rate() {
     // n = 3 at dt = 0.1 s: the selection must hold for more than two ticks of field time, not three events.
     assert!((200_000_000..=201_000_000).contains(&held_ns), "held {held_ns} ns");
 }
+
+#[test]
+fn max_ambiguity_waits_while_the_runner_up_is_close_and_commits_once_the_peak_is_clear() {
+    // Pointing at object 1, gaze at its 15 cm neighbour 2: a near tie; both at object 1: clear.
+    let settle = |cues: &[(usize, u32)], max_ambiguity: f64| {
+        let mut config = RecognizerConfig::paper();
+        config.recognition.max_ambiguity = max_ambiguity;
+        let mut rec = recognizer_with(config, false);
+        let cues: Vec<_> = cues.iter().map(|&(m, id)| (m, centre(&rec, id))).collect();
+        (0..15).map(|_| tick(&mut rec, &cues)).collect::<Vec<Referent>>()
+    };
+    let (tie, clear) = ([(POINTING, 1), (GAZE, 2)], [(POINTING, 1), (GAZE, 1)]);
+    // The least ambiguity at which the tie's candidate could be recognised (streak >= n) without the rule.
+    let eligible = |r: &[Referent]| -> Vec<f32> { r.iter().filter(|r| r.streak >= 3).map(|r| r.ambiguity).collect() };
+    let least = eligible(&settle(&tie, 1.0)).into_iter().fold(f32::INFINITY, f32::min);
+    let limit = f64::from(least) - 0.01;
+    let waited = settle(&tie, limit);
+    assert!(waited.iter().all(|r| r.object_id.is_none()), "no commitment while ambiguous: {waited:?}");
+    assert!(waited.iter().any(|r| r.candidate_id.is_some()), "a candidate all the same: {waited:?}");
+    let clear_run = settle(&clear, limit);
+    assert_eq!(clear_run.last().unwrap().object_id, Some(1), "a clear peak is recognised: {clear_run:?}");
+}
