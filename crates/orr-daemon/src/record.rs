@@ -11,12 +11,12 @@ use std::time::Instant;
 
 use base64::Engine as _;
 use base64::engine::general_purpose::STANDARD as BASE64;
-use orr_msgs::{Cue, ObjectList, Referent, RejectReason, Status};
+use orr_msgs::{Cue, ObjectList, Referent, RejectReason, Status, bytes_of};
 use serde_json::{Value, json};
 
 use crate::config::Config;
 use crate::foxglove;
-use crate::pipeline::{Rejection, bytes_of};
+use crate::pipeline::Rejection;
 
 /// Topic of the received cues.
 pub const TOPIC_CUES: &str = "/orr/cues";
@@ -38,7 +38,7 @@ pub const METADATA_NAME: &str = "orr-daemon";
 const CUE_SCHEMA: &str = r#"{"title": "orr.CueRecord", "type": "object", "description": "A cue as received: raw is the base64 of the orr::Cue.v1 bytes", "properties": {"seq": {"type": "integer"}, "recv_ns": {"type": "integer"}, "raw": {"type": "string", "contentEncoding": "base64"}, "accepted": {"type": "boolean"}, "reason": {"type": ["string", "null"]}, "detail": {"type": ["string", "null"]}, "cue": {"type": "object"}}}"#;
 const OBJECTS_SCHEMA: &str = r#"{"title": "orr.ObjectListRecord", "type": "object", "description": "An object list as received: raw is the base64 of the orr::ObjectList.v1 bytes", "properties": {"seq": {"type": "integer"}, "recv_ns": {"type": "integer"}, "raw": {"type": "string", "contentEncoding": "base64"}, "accepted": {"type": "boolean"}, "reason": {"type": ["string", "null"]}, "detail": {"type": ["string", "null"]}, "list": {"type": "object"}}}"#;
 const TICK_SCHEMA: &str = r#"{"title": "orr.Tick", "type": "object", "description": "A recogniser tick: it ran at now_ns after the first `inputs` inputs (by seq)", "properties": {"tick": {"type": "integer"}, "now_ns": {"type": "integer"}, "inputs": {"type": "integer"}}}"#;
-const REFERENT_SCHEMA: &str = r#"{"title": "orr.Referent", "type": "object", "description": "orr::Referent.v1 as JSON; raw is the base64 of its bytes", "properties": {"raw": {"type": "string", "contentEncoding": "base64"}, "tick": {"type": "integer"}, "stamp_ns": {"type": "integer"}, "person_id": {"type": "integer"}, "state": {"type": "string"}, "object_id": {"type": ["integer", "null"]}, "label": {"type": ["string", "null"]}, "candidate_id": {"type": ["integer", "null"]}, "streak": {"type": "integer"}, "confidence": {"type": "number"}, "ambiguity": {"type": "number"}, "runner_up_id": {"type": ["integer", "null"]}, "peak_x_m": {"type": "number"}, "peak_y_m": {"type": "number"}, "peak_u": {"type": "number"}}}"#;
+const REFERENT_SCHEMA: &str = r#"{"title": "orr.Referent", "type": "object", "description": "orr::Referent.v2 as JSON; raw is the base64 of its bytes", "properties": {"raw": {"type": "string", "contentEncoding": "base64"}, "tick": {"type": "integer"}, "stamp_ns": {"type": "integer"}, "person_id": {"type": "integer"}, "state": {"type": "string"}, "object_id": {"type": ["integer", "null"]}, "label": {"type": ["string", "null"]}, "candidate_id": {"type": ["integer", "null"]}, "streak": {"type": "integer"}, "confidence": {"type": "number"}, "ambiguity": {"type": "number"}, "runner_up_id": {"type": ["integer", "null"]}, "peak_x_m": {"type": "number"}, "peak_y_m": {"type": "number"}, "peak_u": {"type": "number"}}}"#;
 const STATUS_SCHEMA: &str =
     r#"{"title": "orr.Status", "type": "object", "description": "orr::Status.v1 counters as JSON"}"#;
 
