@@ -688,13 +688,12 @@ impl Person {
     ) -> Option<[u32; 2]> {
         let pair =
             candidate.zip(evidence.runner_up_id).filter(|_| f64::from(evidence.ambiguity) >= rule.clarify_ambiguity);
-        let same = |a: Option<(u32, u32)>, b: Option<(u32, u32)>| match (a, b) {
-            (Some((a0, a1)), Some((b0, b1))) => (a0, a1) == (b0, b1) || (a0, a1) == (b1, b0),
-            _ => false,
-        };
+        // The same two objects in either order.
+        let unordered = |(a, b): (u32, u32)| (a.min(b), a.max(b));
+        let same = pair.zip(self.close_pair).is_some_and(|(p, q)| unordered(p) == unordered(q));
         self.close_ns = match pair {
             None => 0,
-            Some(_) if same(pair, self.close_pair) => self.close_ns.saturating_add(clock.dt_ns),
+            Some(_) if same => self.close_ns.saturating_add(clock.dt_ns),
             Some(_) => clock.dt_ns,
         };
         self.close_pair = pair;

@@ -237,19 +237,14 @@ impl DaemonConfig {
     }
 }
 
-/// The whole file: `[daemon]` and `[recognizer]`, validated.
-#[derive(Debug, Clone, PartialEq)]
+/// The whole file: `[daemon]` and `[recognizer]`, validated. `Default`: the daemon's defaults and the
+/// recommended recogniser preset.
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct Config {
     /// The `[daemon]` table.
     pub daemon: DaemonConfig,
     /// The `[recognizer]` table.
     pub recognizer: RecognizerConfig,
-}
-
-impl Default for Config {
-    fn default() -> Self {
-        Self { daemon: DaemonConfig::default(), recognizer: RecognizerConfig::default() }
-    }
 }
 
 impl Config {

@@ -252,10 +252,28 @@ def test_camera_frame_rays_use_the_configured_transform() -> None:
         "[recognizer.table_from_camera]\ntranslation_m = [1.0, 0.5, 1.0]\nrotation_rpy_rad = [3.141592653589793, 0.0, 0.0]\n"
     )
     a, b = recognizer(config), recognizer(config)
-    for _ in range(6):
+    for _ in range(12):  # the default (recommended) preset needs about 9 ticks
         # 0.5 m to the camera's right is 0.5 m along table x: the ball at (1.5, 0.5).
         a.observe_pointing_ray(origin=(0.5, 0.0, 0.2), direction=(0.0, 0.0, 1.0), frame="camera")
         b.observe_pointing_ray(origin=(1.5, 0.5, 0.8), direction=(0.0, 0.0, -1.0))
         ra, rb = a.step(), b.step()
         assert ra.peak == rb.peak and ra.state == rb.state
     assert ra.object_id == 2
+
+
+def test_the_default_asks_this_one_or_that_one_on_a_tie_and_not_on_a_clear_reference() -> None:
+    left, right = orr.Object(1, 0.95, 0.45, 0.04), orr.Object(2, 1.10, 0.45, 0.04)
+
+    def run(gaze_x: float) -> list[orr.Referent]:
+        rec = orr.Recognizer()  # the recommended preset asks after 0.3 s
+        rec.set_objects([left, right])
+        refs = []
+        for _ in range(30):
+            rec.observe_pointing(x=0.95, y=0.45)
+            rec.observe_gaze(x=gaze_x, y=0.45)
+            refs.append(rec.step())
+        return refs
+
+    asked = [r.clarify for r in run(1.10) if r.clarify is not None]
+    assert asked and set(asked[0]) == {1, 2}, asked
+    assert all(r.clarify is None for r in run(0.95))

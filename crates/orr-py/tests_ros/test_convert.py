@@ -221,6 +221,12 @@ def test_referent_json_has_every_field_and_the_label() -> None:
     raw = {k: getattr(referent(object_id=None, state="idle", confidence=float("nan")), k) for k in convert.REFERENT_FIELDS}
     d = json.loads(convert.referent_json(raw))
     assert d["object_id"] is None and d["label"] is None and d["position"] is None and d["confidence"] is None
+    assert d["clarify"] is None, "no question"
+    # The clarification: both objects named; a dict from before it (no `clarify` key) means no question.
+    asking = json.loads(convert.referent_json(referent(runner_up_id=2, clarify=(3, 2))))
+    assert asking["clarify"] == [3, 2]
+    del raw["clarify"]
+    assert json.loads(convert.referent_json(raw))["clarify"] is None
 
 
 # -- the field --------------------------------------------------------------------------------

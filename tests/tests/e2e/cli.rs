@@ -54,7 +54,10 @@ fn shipped_paper_toml_equals_the_default_and_config_show() {
     assert!(out.status.success());
     let shown =
         orr_daemon::config::Config::from_toml_str(&String::from_utf8_lossy(&out.stdout)).expect("config show parses");
-    assert_eq!(shown, shipped);
+    // `config show` without --config is the default: the daemon's defaults and the recommended recogniser preset.
+    assert_eq!(shown, orr_daemon::config::Config::default());
+    assert_eq!(shown.daemon, shipped.daemon);
+    assert_eq!(shown.recognizer, orr_core::RecognizerConfig::recommended());
 }
 
 #[test]
