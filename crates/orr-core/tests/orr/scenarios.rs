@@ -378,3 +378,23 @@ fn max_ambiguity_waits_while_the_runner_up_is_close_and_commits_once_the_peak_is
     let clear_run = settle(&clear, limit);
     assert_eq!(clear_run.last().unwrap().object_id, Some(1), "a clear peak is recognised: {clear_run:?}");
 }
+
+#[test]
+fn a_habituating_memory_lets_a_held_peak_go_sooner_than_a_preshaping_one() {
+    // Hold object 2 for 5 s, then turn to its 21.6 cm neighbour 1 with offset gaze (0.3 m beyond, the head's
+    // undershoot): ticks until 1 is recognised, with the default's c_mem -0.4 and with the paper's +0.2.
+    let switch_ticks = |c_mem: f64| {
+        let mut config = RecognizerConfig::default();
+        config.field.c_mem = c_mem;
+        let mut rec = recognizer_with(config, false);
+        let (a, b) = (centre(&rec, 2), centre(&rec, 1));
+        for _ in 0..50 {
+            tick(&mut rec, &[(POINTING, a), (GAZE, (a.0, a.1 + 0.3))]);
+        }
+        assert_eq!(rec.referents()[0].object_id, Some(2), "c_mem {c_mem}: the held object is recognised");
+        ticks_to_recognise(&mut rec, &[(POINTING, b), (GAZE, (b.0, b.1 + 0.3))], 1, 60)
+    };
+    let habituating = switch_ticks(RecognizerConfig::default().field.c_mem).expect("the default switches");
+    let preshaping = switch_ticks(0.2).unwrap_or(61);
+    assert!(habituating < preshaping, "habituating {habituating} ticks, preshaping {preshaping}");
+}
