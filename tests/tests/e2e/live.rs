@@ -147,9 +147,11 @@ fn a_foxglove_client_tunes_the_recogniser_live_and_the_recording_replays_bit_for
         &daemon,
     );
     let values: serde_json::Value = serde_json::from_str(stdout.trim()).expect("JSON from the client");
+    // The file sets only n_consecutive; the rest is the default (recommended) preset.
+    let default = orr_core::RecognizerConfig::default();
     assert_eq!(
         values,
-        serde_json::json!({"recognizer.field.h": -0.05, "recognizer.field.tau_secs": 0.2,
+        serde_json::json!({"recognizer.field.h": default.field.h, "recognizer.field.tau_secs": default.field.tau_secs,
                            "recognizer.recognition.n_consecutive": 5}),
         "after the good and the bad SIGHUP"
     );
@@ -226,6 +228,7 @@ fn a_client_that_never_reads_does_not_stop_the_ticks() {
     assert!(ticks as f64 >= 0.5 * 10.0 * (secs - 1.0), "{ticks} ticks in {secs:.1} s");
     // The server still answers a new client after the stalled one.
     let stdout = assert_ok(&client(&python, &["get", &port, "recognizer.field.h"]), &daemon);
-    assert!(stdout.contains("-0.05"), "{stdout}");
+    let h = orr_core::RecognizerConfig::default().field.h;
+    assert!(stdout.contains(&format!("{h}")), "the default h {h}: {stdout}");
     assert!(daemon.terminate().success(), "{}", daemon.log_text());
 }
