@@ -313,6 +313,13 @@ ObjectSpec = Union[Tuple[int, float, float, float], Tuple[int, float, float, flo
         return int(self.runner_up_id) if self.has_runner_up else None
 
     @property
+    def clarify_pair(self) -> Optional[Tuple[int, int]]:
+        """``(candidate, runner_up)`` to ask about ("this one or that one?"), or None."""
+        if self.clarify and self.has_candidate and self.has_runner_up:
+            return (int(self.candidate_id), int(self.runner_up_id))
+        return None
+
+    @property
     def state_name(self) -> str:
         """ "idle", "tracking" or "recognized" (``"unknown(N)"`` for a value this version lacks)."""
         return state_name(self.state) or f"unknown({self.state})"
@@ -322,7 +329,8 @@ ObjectSpec = Union[Tuple[int, float, float, float], Tuple[int, float, float, flo
             f"Referent(tick={self.tick}, person_id={self.person_id}, state={self.state_name}, "
             f"object={self.object}, candidate={self.candidate}, streak={self.streak}, "
             f"confidence={self.confidence:.3f}, ambiguity={self.ambiguity:.3f}, "
-            f"runner_up={self.runner_up}, peak=({self.peak_x_m:.3f}, {self.peak_y_m:.3f}, "
+            f"runner_up={self.runner_up}, clarify={self.clarify_pair}, "
+            f"peak=({self.peak_x_m:.3f}, {self.peak_y_m:.3f}, "
             f"{self.peak_u:.3f}))"
         )
 

@@ -48,7 +48,10 @@ fn what_needs_a_rebuild_is_refused_naming_the_key_and_nothing_changes() {
         let mut config = RecognizerConfig::paper();
         f(&mut config);
         match a.reconfigure(config) {
-            Err(ConfigError::Invalid { key: k, reason }) => assert!(k.starts_with(key), "{k}: {reason}"),
+            // A broken rule of the config's own (Invalid) or one the field library refuses (Rejected, typed).
+            Err(ConfigError::Invalid { key: k, .. } | ConfigError::Rejected { key: k, .. }) => {
+                assert!(k.starts_with(key), "{k}")
+            }
             other => panic!("{key}: {other:?}"),
         }
     };

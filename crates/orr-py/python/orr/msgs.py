@@ -605,7 +605,11 @@ class Referent(ctypes.Structure):
     - ``peak_x_m`` (48, f64): Location of the field's maximum, table frame x, m.
     - ``peak_y_m`` (56, f64): Location of the field's maximum, table frame y, m.
     - ``peak_u`` (64, f32): Field activation at the maximum, unitless (the field's own units).
-    - ``_reserved0`` (68, u8[4]): Reserved, zero.
+    - ``clarify`` (68, u8): 1: "this one or that one?" - the candidate and the runner-up have
+      stayed close in evidence for the configured time (``recognition.clarify_secs``);
+      ``candidate_id`` and ``runner_up_id`` name both. Else 0. (New in v2: byte 68 was reserved in
+      v1.)
+    - ``_reserved0`` (69, u8[3]): Reserved, zero.
     """
 
     _fields_ = [
@@ -625,7 +629,8 @@ class Referent(ctypes.Structure):
         ("peak_x_m", ctypes.c_double),
         ("peak_y_m", ctypes.c_double),
         ("peak_u", ctypes.c_float),
-        ("_reserved0", ctypes.c_uint8 * 4),
+        ("clarify", ctypes.c_uint8),
+        ("_reserved0", ctypes.c_uint8 * 3),
     ]
 
     stamp_ns: int
@@ -644,11 +649,12 @@ class Referent(ctypes.Structure):
     peak_x_m: float
     peak_y_m: float
     peak_u: float
+    clarify: int
 
     @staticmethod
     def type_name() -> str:
         """The iceoryx2 type name, the same as the Rust ``#[type_name]``."""
-        return "orr::Referent.v1"
+        return "orr::Referent.v2"
 
     @property
     def object(self) -> Optional[int]:
@@ -666,6 +672,13 @@ class Referent(ctypes.Structure):
         return int(self.runner_up_id) if self.has_runner_up else None
 
     @property
+    def clarify_pair(self) -> Optional[Tuple[int, int]]:
+        """``(candidate, runner_up)`` to ask about ("this one or that one?"), or None."""
+        if self.clarify and self.has_candidate and self.has_runner_up:
+            return (int(self.candidate_id), int(self.runner_up_id))
+        return None
+
+    @property
     def state_name(self) -> str:
         """ "idle", "tracking" or "recognized" (``"unknown(N)"`` for a value this version lacks)."""
         return state_name(self.state) or f"unknown({self.state})"
@@ -675,7 +688,8 @@ class Referent(ctypes.Structure):
             f"Referent(tick={self.tick}, person_id={self.person_id}, state={self.state_name}, "
             f"object={self.object}, candidate={self.candidate}, streak={self.streak}, "
             f"confidence={self.confidence:.3f}, ambiguity={self.ambiguity:.3f}, "
-            f"runner_up={self.runner_up}, peak=({self.peak_x_m:.3f}, {self.peak_y_m:.3f}, "
+            f"runner_up={self.runner_up}, clarify={self.clarify_pair}, "
+            f"peak=({self.peak_x_m:.3f}, {self.peak_y_m:.3f}, "
             f"{self.peak_u:.3f}))"
         )
 
@@ -871,7 +885,7 @@ REFERENTS_SETTINGS = PubSubSettings(
     subscriber_max_buffer_size=64,
     history_size=0,
 )
-"""``<prefix>/referents``: payload ``orr::Referent.v1``."""
+"""``<prefix>/referents``: payload ``orr::Referent.v2``."""
 FIELD_SETTINGS = PubSubSettings(
     max_publishers=16,
     max_subscribers=16,
