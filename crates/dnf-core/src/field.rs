@@ -5,7 +5,6 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
 
 use crate::conv::{Border, ConvPlan, ConvScratch, Engine};
-use crate::params::sigmoid_into;
 use crate::readout::{self, Peak};
 use crate::simd;
 use crate::{DnfError, FieldParams, Grid, Kernel};
@@ -70,7 +69,7 @@ impl Field {
     }
 
     fn refresh_output(&mut self) {
-        sigmoid_into(&self.u, self.params.beta as f32, self.params.theta as f32, &mut self.output);
+        simd::sigmoid(&self.u, self.params.beta as f32, self.params.theta as f32, &mut self.output);
     }
 
     /// Advances the field by `dt_secs` under `stimulus` (row-major, one value per cell), in
@@ -186,6 +185,17 @@ impl Field {
     /// The convolution plan (engine, kernel in use).
     pub fn plan(&self) -> &ConvPlan {
         &self.plan
+    }
+
+    /// Subnormal f32 values in the field's working data: `u`, `u_mem`, the output, the lateral input, the
+    /// convolution's coefficients and scratch buffers. It is 0 after every step (values that would underflow
+    /// are flushed to exactly 0, see [`crate::FLUSH_BELOW`]); a diagnostic for tests and profiling, which
+    /// scans every buffer.
+    pub fn subnormal_count(&self) -> usize {
+        use crate::conv::count_subnormal;
+        [&self.u, &self.u_mem, &self.output, &self.lateral].into_iter().map(|v| count_subnormal(v)).sum::<usize>()
+            + self.plan.subnormal_count()
+            + self.scratch.subnormal_count()
     }
 
     /// The most active unit and its position in metres.

@@ -1,4 +1,4 @@
-//! Field parameters (Eq. 1, 3, 4 of the paper) and the sigmoid.
+//! Field parameters (Eq. 1, 3, 4 of the paper).
 
 use serde::{Deserialize, Serialize};
 
@@ -76,41 +76,8 @@ impl FieldParams {
         Ok(())
     }
 
-    /// The sigmoid of Eq. 3 in f64, for tests and one-off readouts.
-    pub fn sigmoid(&self, u: f64) -> f64 {
-        1.0 / (1.0 + (-self.beta * (u - self.theta)).exp())
+    /// The sigmoid of Eq. 3 with these parameters, exactly as the field computes it ([`crate::sigmoid`]).
+    pub fn sigmoid(&self, u: f32) -> f32 {
+        crate::math::sigmoid(u, self.beta as f32, self.theta as f32)
     }
-}
-
-/// `exp(x)` for f32 with about 2 ulp relative error, written so the compiler can vectorise it.
-///
-/// The argument is clamped to `[-87.3, 88.3]`, so the result is always finite and positive.
-#[inline(always)]
-pub fn fast_exp(x: f32) -> f32 {
-    // Cephes expf: x = n ln2 + r, |r| <= ln2 / 2, e^r by a degree-6 polynomial, 2^n by the exponent bits.
-    const LOG2E: f32 = std::f32::consts::LOG2_E;
-    const LN2_HI: f32 = 0.693_359_4;
-    const LN2_LO: f32 = -2.121_944_4e-4;
-    // Round to nearest with the 1.5 * 2^23 trick: plain SSE2 arithmetic, no libm call, so it vectorises.
-    const ROUND: f32 = 12_582_912.0;
-    let x = x.clamp(-87.3, 88.3);
-    let t = x * LOG2E + ROUND;
-    let n = t - ROUND;
-    let r = x - n * LN2_HI - n * LN2_LO;
-    // Plain multiply-adds (not `mul_add`, which is a libm call without the FMA target feature).
-    let p = 1.987_569_1e-4_f32;
-    let p = p * r + 1.398_199_9e-3;
-    let p = p * r + 8.333_452e-3;
-    let p = p * r + 4.166_579_6e-2;
-    let p = p * r + 1.666_666_5e-1;
-    let p = p * r + 5e-1;
-    let e_r = p * r * r + r + 1.0;
-    // 2^n from the bits of `t` (1.5 * 2^23 + n holds n in its low mantissa bits): integer lanes, no conversion.
-    let scale = f32::from_bits(t.to_bits().wrapping_sub(ROUND.to_bits()).wrapping_add(127) << 23);
-    e_r * scale
-}
-
-/// Writes `f(u) = 1 / (1 + exp(-beta (u - theta)))` of every `u` into `out`.
-pub(crate) fn sigmoid_into(u: &[f32], beta: f32, theta: f32, out: &mut [f32]) {
-    crate::simd::sigmoid(u, beta, theta, out);
 }

@@ -29,7 +29,7 @@ macro_rules! multiversion {
 
 pub(crate) use multiversion;
 
-use crate::params::fast_exp;
+use crate::math::{fast_exp, flush_tiny, sigmoid as sigmoid_of};
 
 /// The per-step constants of the Euler update (see [`euler_sigmoid`]).
 #[derive(Debug, Clone, Copy)]
@@ -65,25 +65,26 @@ pub(crate) struct State<'a> {
 
 multiversion! {
     /// One forward-Euler update of every cell from the same old state, and `f(u)` of the new `u`:
-    /// `u += a (-u + h + s + l - glob + c_mem m) + g n`, `m += a_mem (-m + f(u_old))`, `f = sigmoid(u_new)`.
+    /// `u += a (-u + h + s + l - glob + c_mem m) + g n`, `m += a_mem (-m + f(u_old))`, `f = sigmoid(u_new)`;
+    /// a new `u` or `m` below [`crate::FLUSH_BELOW`] in magnitude is exactly 0 (a decay never turns subnormal).
     pub(crate) fn euler_sigmoid(s: State<'_>, e: Euler) {
         let n = s.u.len();
         let (u, m, out) = (&mut s.u[..n], &mut s.u_mem[..n], &mut s.output[..n]);
         let (l, st, noise) = (&s.lateral[..n], &s.stimulus[..n], &s.noise[..n]);
         for i in 0..n {
             let du = e.a * (-u[i] + e.h + st[i] + l[i] - e.glob + e.c_mem * m[i]) + e.noise_gain * noise[i];
-            m[i] += e.a_mem * (-m[i] + out[i]);
-            u[i] += du;
-            out[i] = 1.0 / (1.0 + fast_exp(-e.beta * (u[i] - e.theta)));
+            m[i] = flush_tiny(m[i] + e.a_mem * (-m[i] + out[i]));
+            u[i] = flush_tiny(u[i] + du);
+            out[i] = sigmoid_of(u[i], e.beta, e.theta);
         }
     }
 }
 
 multiversion! {
-    /// `out = 1 / (1 + exp(-beta (u - theta)))` per cell.
+    /// `out = f(u)` per cell, the sigmoid of Eq. 3 ([`crate::sigmoid`]).
     pub(crate) fn sigmoid(u: &[f32], beta: f32, theta: f32, out: &mut [f32]) {
         for (o, &x) in out.iter_mut().zip(u) {
-            *o = 1.0 / (1.0 + fast_exp(-beta * (x - theta)));
+            *o = sigmoid_of(x, beta, theta);
         }
     }
 }

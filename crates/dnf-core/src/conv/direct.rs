@@ -21,6 +21,11 @@ impl Direct {
         Self { rows: kernel.rows(), cols: kernel.cols(), flipped }
     }
 
+    /// The flipped taps.
+    pub(super) fn coefficients(&self) -> &[f32] {
+        &self.flipped
+    }
+
     /// `padded` has a margin of the kernel's radius on every side.
     pub(super) fn run(&self, rows: usize, cols: usize, padded: &[f32], output: &mut [f32]) {
         let pc = cols + self.cols - 1;

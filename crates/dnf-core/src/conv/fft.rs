@@ -126,6 +126,11 @@ impl Fft {
         fft
     }
 
+    /// The kernel spectrum.
+    pub(super) fn coefficients(&self) -> &[Complex<f32>] {
+        &self.kernel_t
+    }
+
     fn make_scratch(&self) -> ConvScratch {
         let h = self.fc / 2 + 1;
         let len = self.r2c.get_scratch_len().max(self.c2r.get_scratch_len());

@@ -246,4 +246,36 @@ impl ConvPlan {
     pub fn shape(&self) -> (usize, usize) {
         (self.rows, self.cols)
     }
+
+    /// Subnormal values among the precomputed coefficients (taps, separable factors, kernel spectrum).
+    pub(crate) fn subnormal_count(&self) -> usize {
+        match &self.imp {
+            Imp::Direct(d) => count_subnormal(d.coefficients()),
+            Imp::Separable(s) => s.coefficients().map(count_subnormal).sum(),
+            Imp::Fft(f) => count_subnormal_complex(f.coefficients()),
+        }
+    }
+}
+
+impl ConvScratch {
+    /// Subnormal values in every scratch buffer, as the last convolution left them.
+    pub(crate) fn subnormal_count(&self) -> usize {
+        let lanes: usize = self.lanes.iter().map(|(r, c)| count_subnormal(r) + count_subnormal_complex(c)).sum();
+        count_subnormal(&self.padded)
+            + count_subnormal(&self.tmp)
+            + count_subnormal(&self.row)
+            + count_subnormal_complex(&self.spectrum)
+            + count_subnormal_complex(&self.transposed)
+            + count_subnormal_complex(&self.fft_scratch)
+            + lanes
+    }
+}
+
+/// Number of subnormal values in `values`.
+pub(crate) fn count_subnormal(values: &[f32]) -> usize {
+    values.iter().filter(|v| v.is_subnormal()).count()
+}
+
+fn count_subnormal_complex(values: &[realfft::num_complex::Complex<f32>]) -> usize {
+    values.iter().filter(|z| z.re.is_subnormal() || z.im.is_subnormal()).count()
 }

@@ -18,6 +18,11 @@ pub(super) struct Separable {
 impl Separable {
     /// The smallest rank whose dropped part sums to at most [`SEPARABLE_TOLERANCE`] of the kernel's absolute sum,
     /// or `None` when that needs more than half the kernel's smaller size (then direct or FFT is better).
+    /// Every factor, column and row factors of each rank in turn.
+    pub(super) fn coefficients(&self) -> impl Iterator<Item = &[f32]> {
+        self.factors.iter().flat_map(|(c, r)| [c.as_slice(), r.as_slice()])
+    }
+
     pub(super) fn new(kernel: &Kernel) -> Option<Self> {
         let (kr, kc) = (kernel.rows(), kernel.cols());
         // Flipped kernel: the passes are correlations over the padded input.

@@ -7,3 +7,4 @@ mod oracle;
 mod properties;
 mod readouts;
 mod rejects;
+mod subnormals;
