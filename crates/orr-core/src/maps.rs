@@ -7,6 +7,17 @@ use crate::{Object, ObjectMapConfig};
 /// The smallest variance a gesture map's Gaussian is computed with, m^2 (far below any real one).
 pub(crate) const MIN_VARIANCE_M2: f64 = 1e-300;
 
+/// Gaussian values below this (2^-32, about 2.3e-10) are exactly 0 in the maps. Such a value is invisible in a
+/// stimulus added to a resting level of order 0.1, and the product of three kept values (gesture row and column
+/// factors and the object map, Eq. 6) is still at least 2^-96, so no map ever holds a subnormal float, which
+/// would make every pass over it many times slower (docs/PERFORMANCE.md, "Subnormal floats").
+pub(crate) const MAP_FLUSH_BELOW: f64 = 1.0 / 4_294_967_296.0;
+
+/// `v` as f32, or exactly 0 below [`MAP_FLUSH_BELOW`] (decided in f64, so no subnormal f32 is ever formed).
+fn flushed(v: f64) -> f32 {
+    if v < MAP_FLUSH_BELOW { 0.0 } else { v as f32 }
+}
+
 /// Adds `weight * exp(-d^2 / (2 variance))` around `(x_m, y_m)` to `into`, as the outer product of a row and a
 /// column factor (rows + cols exponentials instead of rows x cols).
 pub(crate) fn add_gaussian(
@@ -21,11 +32,11 @@ pub(crate) fn add_gaussian(
     let inv = -1.0 / (2.0 * variance_m2.max(MIN_VARIANCE_M2));
     for (c, g) in gx.iter_mut().enumerate() {
         let dx = grid.cell_centre_m(0, c).0 - x_m;
-        *g = (dx * dx * inv).exp() as f32;
+        *g = flushed((dx * dx * inv).exp());
     }
     for (r, g) in gy.iter_mut().enumerate() {
         let dy = grid.cell_centre_m(r, 0).1 - y_m;
-        *g = (dy * dy * inv).exp() as f32 * weight;
+        *g = flushed(f64::from(flushed((dy * dy * inv).exp()) * weight));
     }
     for (row, &fy) in into.chunks_mut(grid.cols).zip(gy.iter()) {
         for (v, &fx) in row.iter_mut().zip(gx.iter()) {
@@ -60,7 +71,7 @@ pub(crate) fn object_map<'a>(
         let top = bump(r0, c0);
         for r in 0..grid.rows {
             for c in 0..grid.cols {
-                let v = (config.amplitude * (bump(r, c) - top).exp()) as f32;
+                let v = flushed(config.amplitude * (bump(r, c) - top).exp());
                 let cell = &mut into[r * grid.cols + c];
                 *cell = cell.max(v);
             }

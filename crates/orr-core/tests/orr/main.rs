@@ -5,3 +5,4 @@ mod config;
 mod geometry;
 mod maps;
 mod scenarios;
+mod subnormals;
