@@ -8,7 +8,8 @@
 //! ```
 //!
 //! `tick <size> <people> <ticks>` runs ticks of [`orr_benches::TickFixture`] after a warm-up;
-//! `field <size> <direct|separable|fft|auto> <steps>` runs field steps (the separable engine with the DoG kernel).
+//! `field <size> <direct|separable|fft|auto> <steps> [dense|recognized|idle]` runs field steps from that
+//! [`orr_benches::FieldState`] (default `dense`; the separable engine with the DoG kernel).
 //! Warm-up is the same in both modes, so subtracting a run with 0 ticks/steps leaves the measured part.
 //!
 //! With `ORR_PROFILE_TIME=1` the loop is also timed in batches of about 2 ms and the fastest and the median batch
@@ -17,13 +18,21 @@
 use std::process::ExitCode;
 
 use dnf_core::Engine;
-use orr_benches::{SIZES, TickFixture, dog_kernel_spec, kernel, paper_kernel_spec, warm_field};
+use orr_benches::{FieldState, SIZES, TickFixture, dog_kernel_spec, field_in_state, kernel, paper_kernel_spec};
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let usage = "usage: profile tick <size> <people> <ticks> | profile field <size> <engine> <steps>";
-    let [mode, size, what, count] = args.as_slice() else {
-        eprintln!("{usage}");
+    let usage = "usage: profile tick <size> <people> <ticks> | profile field <size> <engine> <steps> [state]";
+    let (mode, size, what, count, state) = match args.as_slice() {
+        [mode, size, what, count] => (mode, size, what, count, "dense"),
+        [mode, size, what, count, state] => (mode, size, what, count, state.as_str()),
+        _ => {
+            eprintln!("{usage}");
+            return ExitCode::FAILURE;
+        }
+    };
+    let Some(state) = FieldState::ALL.into_iter().find(|s| s.name() == state) else {
+        eprintln!("unknown state {state}; one of dense, recognized, idle");
         return ExitCode::FAILURE;
     };
     let Some(size) = SIZES.iter().copied().find(|s| s.name == size) else {
@@ -61,7 +70,8 @@ fn main() -> ExitCode {
                     return ExitCode::FAILURE;
                 }
             };
-            let built = kernel(&spec, size).and_then(|k| warm_field(size, &k, engine, 20));
+            let built =
+                kernel(&spec, size).map_err(Into::into).and_then(|k| field_in_state(size, &k, engine, state, true));
             let Ok((mut field, stimulus)) = built else {
                 eprintln!("field refused");
                 return ExitCode::FAILURE;
@@ -71,7 +81,15 @@ fn main() -> ExitCode {
             if failed {
                 return ExitCode::FAILURE;
             }
-            println!("peak u {:.3}", field.peak().u);
+            let subnormal = |v: &[f32]| v.iter().filter(|x| x.is_subnormal()).count();
+            println!(
+                "peak u {:.3}; subnormal values: u {}, u_mem {}, output {} of {}",
+                field.peak().u,
+                subnormal(field.u()),
+                subnormal(field.u_mem()),
+                subnormal(field.output()),
+                field.grid().cells(),
+            );
         }
         _ => {
             eprintln!("{usage}");

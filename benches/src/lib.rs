@@ -1,5 +1,5 @@
-//! Shared fixtures of the `orr-benches` criterion benches: the grid sizes, the kernels they use, a field
-//! and a recogniser in a realistic state, and a driver that feeds the recogniser simulated cues.
+//! Shared fixtures of the `orr-benches` criterion benches: the grid sizes, the kernels they use, fields in the
+//! states a real field goes through ([`FieldState`]), and a recogniser driven by simulated cues.
 //!
 //! Everything here is setup: the benches build it outside the timed closures.
 //!
@@ -16,6 +16,8 @@
 use dnf_core::{Border, DEFAULT_CUTOFF, Engine, Field, FieldParams, Grid, Kernel, KernelSpec, Length};
 use orr_core::{Cue, GAZE, Object, POINTING, Recognizer, RecognizerConfig};
 use orr_sim::{Person, PersonParams, Scene, SimCue, SimModality, Sparsity};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
 
 /// The paper's cell size, metres (Table I).
 pub const PAPER_CELL_M: f64 = 0.05;
@@ -112,14 +114,112 @@ pub fn warm_field(
     Ok((field, stimulus))
 }
 
-/// A Gaussian blob of height 1 and standard deviation `sigma_m` around `(x_m, y_m)`.
+/// The states a field really goes through, which the field benches step from (issue 13). They differ in how
+/// many units are far below threshold, where a sigmoid's output once underflowed into subnormal floats that
+/// made every arithmetic pass over them many times slower.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FieldState {
+    /// A dense random stimulus, `U(0, 1)^3` per cell (seeded), after [`WARM_STEPS`] steps: many peaks compete
+    /// and most units are inhibited far below threshold.
+    Dense,
+    /// The field of a recogniser (the paper preset) after its one person's reference was recognised, under the
+    /// recogniser's own attention map: a peak with an inhibited surround.
+    Recognized,
+    /// A field after a long idle period: a formed peak, then [`IDLE_STEPS`] steps of zero stimulus, so the
+    /// memory trace has decayed where the field is inactive.
+    Idle,
+}
+
+/// Steps (0.1 s) under the stimulus before a [`FieldState::Dense`] field is measured.
+pub const WARM_STEPS: usize = 30;
+
+/// Steps (0.1 s) of zero stimulus before a [`FieldState::Idle`] field is measured: 200 s, long enough that a
+/// memory trace of 1 decays (tau_mem 2 s) below the smallest normal f32.
+pub const IDLE_STEPS: usize = 2000;
+
+impl FieldState {
+    /// Every state, in bench order.
+    pub const ALL: [FieldState; 3] = [FieldState::Dense, FieldState::Recognized, FieldState::Idle];
+
+    /// The criterion group of the state's field benches, `field_<state>`.
+    pub fn group(self) -> &'static str {
+        match self {
+            FieldState::Dense => "field_dense",
+            FieldState::Recognized => "field_recognized",
+            FieldState::Idle => "field_idle",
+        }
+    }
+
+    /// The state's name as the `profile` example takes it.
+    pub fn name(self) -> &'static str {
+        &self.group()["field_".len()..]
+    }
+}
+
+/// The dense random stimulus of [`FieldState::Dense`]: `U(0, 1)^3` per cell, from a fixed seed.
+pub fn dense_stimulus(grid: Grid) -> Vec<f32> {
+    let mut rng = ChaCha8Rng::seed_from_u64(13);
+    (0..grid.cells()).map(|_| rng.random::<f32>().powi(3)).collect()
+}
+
+/// A field of `size` with `kernel` and `engine` (zero border, paper parameters) in `state`, and the stimulus it
+/// is stepped with from there.
+///
+/// The state is reached with the automatic engine and then copied into the field of `engine` (so that direct
+/// summation at 5 mm does not need minutes of setup); with `timed` false (the smoke run) the warm-up and the
+/// idle period are two steps each, enough to run every code path.
+///
+/// # Errors
+/// [`FixtureError`] if the field or the recogniser refuses the setup.
+pub fn field_in_state(
+    size: Size,
+    kernel: &Kernel,
+    engine: Engine,
+    state: FieldState,
+    timed: bool,
+) -> Result<(Field, Vec<f32>), FixtureError> {
+    let grid = size.grid();
+    let steps = |n: usize| if timed { n } else { 2 };
+    let mut field = Field::new(grid, FieldParams::paper(), kernel, Border::Zero, engine)?;
+    let (u, u_mem, stimulus) = match state {
+        FieldState::Dense => {
+            let stimulus = dense_stimulus(grid);
+            let mut warm = Field::new(grid, FieldParams::paper(), kernel, Border::Zero, Engine::Auto)?;
+            for _ in 0..steps(WARM_STEPS) {
+                warm.step(&stimulus, 0.1)?;
+            }
+            (warm.u().to_vec(), warm.u_mem().to_vec(), stimulus)
+        }
+        FieldState::Recognized => {
+            let mut tick = TickFixture::new(size, 1)?;
+            tick.warm_up(steps(40));
+            let person = tick.recognizer.field(0).ok_or(FixtureError::NoPerson)?;
+            let attention = tick.recognizer.attention(0).ok_or(FixtureError::NoPerson)?;
+            (person.u().to_vec(), person.u_mem().to_vec(), attention.to_vec())
+        }
+        FieldState::Idle => {
+            let (mut warm, _) = warm_field(size, kernel, Engine::Auto, steps(20))?;
+            let stimulus = vec![0.0; grid.cells()];
+            for _ in 0..steps(IDLE_STEPS) {
+                warm.step(&stimulus, 0.1)?;
+            }
+            (warm.u().to_vec(), warm.u_mem().to_vec(), stimulus)
+        }
+    };
+    field.set_state(&u, &u_mem)?;
+    Ok((field, stimulus))
+}
+
+/// A Gaussian blob of height 1 and standard deviation `sigma_m` around `(x_m, y_m)`; its tails are exactly 0
+/// below [`dnf_core::FLUSH_BELOW`] (no subnormal stimulus).
 pub fn blob(grid: Grid, (x_m, y_m): (f64, f64), sigma_m: f64) -> Vec<f32> {
     let mut s = vec![0.0_f32; grid.cells()];
     for r in 0..grid.rows {
         for c in 0..grid.cols {
             let (x, y) = grid.cell_centre_m(r, c);
             let d2 = (x - x_m).powi(2) + (y - y_m).powi(2);
-            s[r * grid.cols + c] = (-d2 / (2.0 * sigma_m * sigma_m)).exp() as f32;
+            let v = (-d2 / (2.0 * sigma_m * sigma_m)).exp();
+            s[r * grid.cols + c] = if v < f64::from(dnf_core::FLUSH_BELOW) { 0.0 } else { v as f32 };
         }
     }
     s
@@ -157,6 +257,12 @@ pub enum FixtureError {
     /// The simulator refused its setup.
     #[error(transparent)]
     Sim(#[from] orr_sim::SimError),
+    /// A field refused its setup.
+    #[error(transparent)]
+    Field(#[from] dnf_core::DnfError),
+    /// The recogniser has no field for the simulated person.
+    #[error("the recogniser tracks no person 0 after the warm-up")]
+    NoPerson,
 }
 
 impl TickFixture {
