@@ -32,14 +32,14 @@ def median_us(bench_id: str) -> float | None:
 def main() -> int:
     fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 4.2))
     for engine in ["direct", "fft", "auto", "dog-separable"]:
-        pts = [(cells, median_us(f"field_step/{engine}/{name}")) for name, cells in SIZES]
+        pts = [(cells, median_us(f"field_dense/{engine}/{name}")) for name, cells in SIZES]
         pts = [(c, t) for c, t in pts if t is not None]
         if pts:
             ax1.plot(*zip(*pts), marker="o", label=engine)
     budget = [(800, 10), (20_000, 150), (80_000, 600)]
     ax1.plot(*zip(*budget), "k--", linewidth=1, label="target")
     ax1.set(xscale="log", yscale="log", xlabel="cells", ylabel="median time per field step (us)",
-            title="Field step vs grid size (kernel sigma 0.035 m)")
+            title="Field step vs grid size, dense stimulus (kernel sigma 0.035 m)")
     ax1.grid(True, which="both", alpha=0.3)
     ax1.legend()
 

@@ -10,8 +10,10 @@ For each size (40 x 20 at 5 cm, 200 x 100 at 1 cm, 400 x 200 at 5 mm) both imple
 (the paper preset's Eq. 2 at the physical width sigma = 0.035 m, the weights taken from `orr.Kernel`), the same
 parameters (Table I), the same start state and the benches' dense stimulus (`U(0, 1)**3` per cell, seeded: most
 units end far below threshold, the state that once filled orr's field with subnormal floats, issue 13). The
-script first checks that they agree (max |du| and |du_mem| after 20 steps), then times one step of each (timeit,
-best of 7 repeats) and prints the speed-up. Exit status 1 if they disagree or a speed-up is below its target
+script first checks that they agree (max |du| and |du_mem| after 5 steps: with many units near a steep threshold
+the dense state amplifies rounding differences, even between orr's own engines, about tenfold every three steps,
+so a later comparison measures that chaos, not the implementations), steps both on to 30 steps (the Rust benches'
+warm-up), then times one step of each (timeit, best of 7 repeats) and prints the speed-up. Exit status 1 if they disagree or a speed-up is below its target
 (5x at 40 x 20, 3x at 200 x 100 and 400 x 200). Timings depend on the machine's load: run it on a quiet machine
 and say what the load was (see docs/PERFORMANCE.md).
 
@@ -41,8 +43,9 @@ SIZES = [  # (name, rows, cols, cell_size_m, target speed-up)
     ("400x200", 200, 400, 0.005, 3.0),
 ]
 DT = 0.1
-AGREE_STEPS = 20
-TOLERANCE = 1e-3
+AGREE_STEPS = 5
+WARM_STEPS = 30
+TOLERANCE = 1e-4
 SEED = 13
 
 
@@ -133,6 +136,9 @@ def main(argv: list[str]) -> int:
         err_u = float(np.max(np.abs(np.asarray(field.u) - ref.u)))
         err_m = float(np.max(np.abs(np.asarray(field.u_mem) - ref.m)))
         agree = err_u <= TOLERANCE and err_m <= TOLERANCE
+        for _ in range(WARM_STEPS - AGREE_STEPS):
+            field.step(stimulus, dt=DT)
+            ref.step(stimulus)
         print(
             f"{name}: kernel {kernel.shape[0]}x{kernel.shape[1]}, orr engine {field.engine}, numpy transform "
             f"{ref.fshape[0]}x{ref.fshape[1]}; after {AGREE_STEPS} steps max |du| {err_u:.2e}, "
