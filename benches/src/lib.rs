@@ -167,7 +167,8 @@ pub fn dense_stimulus(grid: Grid) -> Vec<f32> {
 ///
 /// The state is reached with the automatic engine and then copied into the field of `engine` (so that direct
 /// summation at 5 mm does not need minutes of setup); with `timed` false (the smoke run) the warm-up and the
-/// idle period are two steps each, enough to run every code path.
+/// idle period are two steps each (the recogniser gets 15 ticks, for its person's first cues), enough to run
+/// every code path.
 ///
 /// # Errors
 /// [`FixtureError`] if the field or the recogniser refuses the setup.
@@ -192,7 +193,8 @@ pub fn field_in_state(
         }
         FieldState::Recognized => {
             let mut tick = TickFixture::new(size, 1)?;
-            tick.warm_up(steps(40));
+            // The simulated person's first cues arrive a few ticks in: the smoke run waits for them too.
+            tick.warm_up(if timed { 40 } else { 15 });
             let person = tick.recognizer.field(0).ok_or(FixtureError::NoPerson)?;
             let attention = tick.recognizer.attention(0).ok_or(FixtureError::NoPerson)?;
             (person.u().to_vec(), person.u_mem().to_vec(), attention.to_vec())
