@@ -5,6 +5,7 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
 
 use crate::conv::{Border, ConvPlan, ConvScratch, Engine};
+use crate::math::flush_tiny;
 use crate::readout::{self, Peak};
 use crate::simd;
 use crate::{DnfError, FieldParams, Grid, Kernel};
@@ -139,7 +140,8 @@ impl Field {
         Ok(())
     }
 
-    /// Replaces the state (`u` and `u_mem`), e.g. to restore a snapshot.
+    /// Replaces the state (`u` and `u_mem`), e.g. to restore a snapshot. Values below [`crate::FLUSH_BELOW`] in
+    /// magnitude are taken as exactly 0, as a step would make them.
     ///
     /// # Errors
     /// [`DnfError::ShapeMismatch`] or [`DnfError::NonFinite`] naming the offending array; the state is untouched then.
@@ -148,6 +150,9 @@ impl Field {
         self.check("u_mem", u_mem)?;
         self.u.copy_from_slice(u);
         self.u_mem.copy_from_slice(u_mem);
+        for v in self.u.iter_mut().chain(self.u_mem.iter_mut()) {
+            *v = flush_tiny(*v);
+        }
         self.refresh_output();
         Ok(())
     }

@@ -38,6 +38,6 @@ pub use error::DnfError;
 pub use field::Field;
 pub use grid::Grid;
 pub use kernel::{DEFAULT_CUTOFF, Kernel, KernelSpec, Length, MAX_RADIUS_CELLS};
-pub use math::{FLUSH_BELOW, fast_exp, flush_tiny, sigmoid};
+pub use math::{FLUSH_BELOW, fast_exp, sigmoid};
 pub use params::FieldParams;
 pub use readout::{Peak, argmax, local_maxima, margin, peak, softmax};

@@ -53,7 +53,7 @@ pub fn sigmoid(u: f32, beta: f32, theta: f32) -> f32 {
 
 /// `v`, or exactly 0 if its magnitude is below [`FLUSH_BELOW`] (a NaN passes through).
 #[inline(always)]
-pub fn flush_tiny(v: f32) -> f32 {
+pub(crate) fn flush_tiny(v: f32) -> f32 {
     if v.abs() < FLUSH_BELOW { 0.0 } else { v }
 }
 

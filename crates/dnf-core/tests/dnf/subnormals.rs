@@ -76,3 +76,13 @@ fn a_dense_stimulus_leaves_no_subnormal_value_on_a_larger_grid() {
     let field = Field::new(grid, FieldParams::paper(), &kernel, Border::Zero, Engine::Fft).unwrap();
     drive(field, 20, 40);
 }
+
+#[test]
+fn set_state_takes_tiny_values_as_zero() {
+    let mut field = paper_field(Grid::paper(), Engine::Fft);
+    let cells = field.grid().cells();
+    let tiny = f32::from_bits(1); // the smallest subnormal
+    field.set_state(&vec![tiny; cells], &vec![-1e-30; cells]).unwrap();
+    assert!(field.u().iter().chain(field.u_mem()).all(|&v| v == 0.0));
+    assert_eq!(field.subnormal_count(), 0);
+}
