@@ -7,4 +7,5 @@ mod oracle;
 mod properties;
 mod readouts;
 mod rejects;
+mod retune;
 mod subnormals;

@@ -4,5 +4,6 @@
 mod config;
 mod geometry;
 mod maps;
+mod reconfigure;
 mod scenarios;
 mod subnormals;
