@@ -5,7 +5,7 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
 
 use crate::conv::{Border, ConvPlan, ConvScratch, Engine};
-use crate::params::sigmoid_into;
+use crate::math::flush_tiny;
 use crate::readout::{self, Peak};
 use crate::simd;
 use crate::{DnfError, FieldParams, Grid, Kernel};
@@ -70,7 +70,7 @@ impl Field {
     }
 
     fn refresh_output(&mut self) {
-        sigmoid_into(&self.u, self.params.beta as f32, self.params.theta as f32, &mut self.output);
+        simd::sigmoid(&self.u, self.params.beta as f32, self.params.theta as f32, &mut self.output);
     }
 
     /// Advances the field by `dt_secs` under `stimulus` (row-major, one value per cell), in
@@ -140,7 +140,8 @@ impl Field {
         Ok(())
     }
 
-    /// Replaces the state (`u` and `u_mem`), e.g. to restore a snapshot.
+    /// Replaces the state (`u` and `u_mem`), e.g. to restore a snapshot. Values below [`crate::FLUSH_BELOW`] in
+    /// magnitude are taken as exactly 0, as a step would make them.
     ///
     /// # Errors
     /// [`DnfError::ShapeMismatch`] or [`DnfError::NonFinite`] naming the offending array; the state is untouched then.
@@ -149,6 +150,9 @@ impl Field {
         self.check("u_mem", u_mem)?;
         self.u.copy_from_slice(u);
         self.u_mem.copy_from_slice(u_mem);
+        for v in self.u.iter_mut().chain(self.u_mem.iter_mut()) {
+            *v = flush_tiny(*v);
+        }
         self.refresh_output();
         Ok(())
     }
@@ -186,6 +190,17 @@ impl Field {
     /// The convolution plan (engine, kernel in use).
     pub fn plan(&self) -> &ConvPlan {
         &self.plan
+    }
+
+    /// Subnormal f32 values in the field's working data: `u`, `u_mem`, the output, the lateral input, the
+    /// convolution's coefficients and scratch buffers. It is 0 after every step (values that would underflow
+    /// are flushed to exactly 0, see [`crate::FLUSH_BELOW`]); a diagnostic for tests and profiling, which
+    /// scans every buffer.
+    pub fn subnormal_count(&self) -> usize {
+        use crate::conv::count_subnormal;
+        [&self.u, &self.u_mem, &self.output, &self.lateral].into_iter().map(|v| count_subnormal(v)).sum::<usize>()
+            + self.plan.subnormal_count()
+            + self.scratch.subnormal_count()
     }
 
     /// The most active unit and its position in metres.

@@ -8,3 +8,4 @@ mod properties;
 mod readouts;
 mod rejects;
 mod retune;
+mod subnormals;

@@ -6,3 +6,4 @@ mod geometry;
 mod maps;
 mod reconfigure;
 mod scenarios;
+mod subnormals;
