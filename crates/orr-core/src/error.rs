@@ -18,34 +18,6 @@ pub enum CueError {
         /// The direction's length.
         norm: f64,
     },
-    /// The ray runs parallel to the table and never meets it.
-    #[error("ray is parallel to the table (direction z = {direction_z:e}) and never meets it")]
-    RayParallel {
-        /// z component of the direction.
-        direction_z: f64,
-    },
-    /// The ray points away from the table (the plane lies behind its origin).
-    #[error("ray points away from the table: origin z = {origin_z_m} m, direction z = {direction_z}")]
-    RayAway {
-        /// Height of the origin above the table, metres.
-        origin_z_m: f64,
-        /// z component of the direction.
-        direction_z: f64,
-    },
-    /// The hit point lies farther off the table than the configured margin.
-    #[error("hit point ({x_m:.3}, {y_m:.3}) m is more than {margin_m} m off the {width_m} m x {depth_m} m table")]
-    OffTable {
-        /// Hit x, metres.
-        x_m: f64,
-        /// Hit y, metres.
-        y_m: f64,
-        /// Allowed margin, metres.
-        margin_m: f64,
-        /// Table width, metres.
-        width_m: f64,
-        /// Table depth, metres.
-        depth_m: f64,
-    },
     /// The modality index names no configured modality.
     #[error("modality {index} is unknown: {count} modalities are configured (0..{count})")]
     UnknownModality {

@@ -8,6 +8,69 @@ use serde::{Deserialize, Serialize};
 
 use crate::CueError;
 
+/// Why a cue does not land on the table. Not an error: a person who looks up at the robot or
+/// points past the table is the most ordinary moment of an interaction. Observing such a cue
+/// leaves the recogniser as it was.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
+pub enum Miss {
+    /// The ray runs (nearly) parallel to the table and never meets it.
+    Parallel {
+        /// z component of the direction.
+        direction_z: f64,
+    },
+    /// The ray points away from the table (the plane lies behind its origin), e.g. a head looking up.
+    Away {
+        /// Height of the origin above the table, metres.
+        origin_z_m: f64,
+        /// z component of the direction.
+        direction_z: f64,
+    },
+    /// The hit point lies farther off the table than the configured margin.
+    OffTable {
+        /// Hit x, metres.
+        x_m: f64,
+        /// Hit y, metres.
+        y_m: f64,
+        /// Allowed margin, metres.
+        margin_m: f64,
+        /// Table width, metres.
+        width_m: f64,
+        /// Table depth, metres.
+        depth_m: f64,
+    },
+}
+
+impl Miss {
+    /// The reason's snake_case name, the same as the daemon's reject reason: `"ray_parallel"`,
+    /// `"ray_away"` or `"off_table"`.
+    #[must_use]
+    pub const fn reason(&self) -> &'static str {
+        match self {
+            Self::Parallel { .. } => "ray_parallel",
+            Self::Away { .. } => "ray_away",
+            Self::OffTable { .. } => "off_table",
+        }
+    }
+}
+
+impl std::fmt::Display for Miss {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match *self {
+            Self::Parallel { direction_z } => {
+                write!(f, "ray is parallel to the table (direction z = {direction_z:e}) and never meets it")
+            }
+            Self::Away { origin_z_m, direction_z } => {
+                write!(f, "ray points away from the table: origin z = {origin_z_m} m, direction z = {direction_z}")
+            }
+            Self::OffTable { x_m, y_m, margin_m, width_m, depth_m } => write!(
+                f,
+                "hit point ({x_m:.3}, {y_m:.3}) m is more than {margin_m} m off the {width_m} m x {depth_m} m table"
+            ),
+        }
+    }
+}
+
 /// Directions shorter than this (in whatever length unit they carry) count as zero.
 pub const MIN_DIRECTION_NORM: f64 = 1e-9;
 
@@ -62,9 +125,9 @@ impl Ray {
     /// Intersection with the table plane `z = 0`.
     ///
     /// # Errors
-    /// [`CueError::RayParallel`] when the ray runs (nearly) parallel to the table, [`CueError::RayAway`] when it
-    /// points away from it (the plane lies behind the origin, e.g. a head looking up).
-    pub fn hit_table(&self) -> Result<Hit, CueError> {
+    /// [`Miss::Parallel`] when the ray runs (nearly) parallel to the table, [`Miss::Away`] when it points away
+    /// from it (the plane lies behind the origin, e.g. a head looking up).
+    pub fn hit_table(&self) -> Result<Hit, Miss> {
         let norm = self.direction.norm();
         let d = if norm.is_finite() {
             self.direction / norm
@@ -76,11 +139,11 @@ impl Ray {
         };
         let incidence_rad = d.z.abs().asin();
         if incidence_rad < MIN_INCIDENCE_RAD {
-            return Err(CueError::RayParallel { direction_z: self.direction.z });
+            return Err(Miss::Parallel { direction_z: self.direction.z });
         }
         let t = -self.origin.z / d.z;
         if t < 0.0 {
-            return Err(CueError::RayAway { origin_z_m: self.origin.z, direction_z: self.direction.z });
+            return Err(Miss::Away { origin_z_m: self.origin.z, direction_z: self.direction.z });
         }
         let p = self.origin + d * t;
         Ok(Hit { x_m: p.x, y_m: p.y, distance_m: t, incidence_rad })

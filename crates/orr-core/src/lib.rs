@@ -37,9 +37,9 @@ pub use config::{
 };
 pub use error::{CueError, ObjectError, TimeError};
 pub use geometry::{
-    Hit, MIN_DIRECTION_NORM, MIN_INCIDENCE_RAD, Ray, RigidTransform, derived_variance_m2, gaze_ray_from_head_pose,
-    pointing_ray,
+    Hit, MIN_DIRECTION_NORM, MIN_INCIDENCE_RAD, Miss, Ray, RigidTransform, derived_variance_m2,
+    gaze_ray_from_head_pose, pointing_ray,
 };
-pub use recognizer::{Cue, CueGeometry, Frame, Object, Recognizer, Referent, State};
+pub use recognizer::{Cue, CueGeometry, Frame, Object, Observation, Recognizer, Referent, State};
 
 pub use dnf_core;

@@ -7,7 +7,7 @@ use nalgebra::Isometry3;
 
 use crate::geometry::derived_variance_m2;
 use crate::maps::{add_gaussian, object_map, region};
-use crate::{ConfigError, CueError, Normalization, ObjectError, Ray, RecognizerConfig, TimeError, VarianceMode};
+use crate::{ConfigError, CueError, Miss, Normalization, ObjectError, Ray, RecognizerConfig, TimeError, VarianceMode};
 
 /// An object on the table.
 #[derive(Debug, Clone, PartialEq)]
@@ -28,6 +28,40 @@ impl Object {
     /// An object without a label.
     pub fn new(id: u32, x_m: f64, y_m: f64, radius_m: f64) -> Self {
         Self { id, x_m, y_m, radius_m, label: String::new() }
+    }
+}
+
+/// What became of a cue [`Recognizer::observe`] took in: it lands on the table, or it misses.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Observation {
+    /// The cue lands on the table (within the margin) at this point and stimulates the field.
+    Hit {
+        /// Hit point x, metres (table frame).
+        x_m: f64,
+        /// Hit point y, metres (table frame).
+        y_m: f64,
+    },
+    /// The cue misses the table; the recogniser's state is untouched.
+    Miss(Miss),
+}
+
+impl Observation {
+    /// The hit point `(x_m, y_m)`, or `None` for a miss.
+    #[must_use]
+    pub const fn hit(&self) -> Option<(f64, f64)> {
+        match *self {
+            Self::Hit { x_m, y_m } => Some((x_m, y_m)),
+            Self::Miss(_) => None,
+        }
+    }
+
+    /// Why the cue missed, or `None` for a hit.
+    #[must_use]
+    pub const fn miss(&self) -> Option<Miss> {
+        match *self {
+            Self::Hit { .. } => None,
+            Self::Miss(miss) => Some(miss),
+        }
     }
 }
 
@@ -375,12 +409,15 @@ impl Recognizer {
         object_map(&self.grid, self.objects.values().map(|p| &p.object), &self.config.objects, &mut self.object_map);
     }
 
-    /// Takes in one cue. It stimulates until it is replaced by a newer cue of the same person and modality or
-    /// is older than `cue_timeout_secs`.
+    /// Takes in one cue. One that lands on the table stimulates until it is replaced by a newer cue of the same
+    /// person and modality or is older than `cue_timeout_secs`: [`Observation::Hit`]. One that misses the table
+    /// (a ray parallel to it or pointing away, a hit point beyond the margin) is an ordinary outcome, not an
+    /// error: [`Observation::Miss`], and the state is untouched.
     ///
     /// # Errors
-    /// [`CueError`] naming what is wrong; the state is untouched then.
-    pub fn observe(&mut self, cue: Cue) -> Result<(), CueError> {
+    /// [`CueError`] for malformed input (non-finite values, a zero direction, an unknown modality, a person beyond
+    /// the bound, ...), naming what is wrong; the state is untouched then.
+    pub fn observe(&mut self, cue: Cue) -> Result<Observation, CueError> {
         let count = self.config.modalities.len();
         let modality =
             self.config.modalities.get(cue.modality).ok_or(CueError::UnknownModality { index: cue.modality, count })?;
@@ -409,7 +446,10 @@ impl Recognizer {
                     Frame::Table => ray,
                     Frame::Camera => ray.transformed(&self.table_from_camera),
                 };
-                let hit = ray.hit_table()?;
+                let hit = match ray.hit_table() {
+                    Ok(hit) => hit,
+                    Err(miss) => return Ok(Observation::Miss(miss)),
+                };
                 let derived = (modality.variance_mode == VarianceMode::Derived)
                     .then(|| derived_variance_m2(modality.angular_sigma_rad, &hit).max(modality.variance_m2));
                 (hit.x_m, hit.y_m, derived)
@@ -419,7 +459,7 @@ impl Recognizer {
         let (w, d) = (self.grid.width_m(), self.grid.depth_m());
         // Written so that a NaN hit point (a ray whose hit overflowed) is off the table too.
         if !(x_m >= -margin && y_m >= -margin && x_m <= w + margin && y_m <= d + margin) {
-            return Err(CueError::OffTable { x_m, y_m, margin_m: margin, width_m: w, depth_m: d });
+            return Ok(Observation::Miss(Miss::OffTable { x_m, y_m, margin_m: margin, width_m: w, depth_m: d }));
         }
         let variance_m2 = cue.variance_m2.or(derived).unwrap_or(modality.variance_m2);
         let weight = (modality.weight * f64::from(confidence)) as f32;
@@ -449,7 +489,7 @@ impl Recognizer {
         if let Some(p) = self.persons.get_mut(&cue.person_id) {
             p.cues[cue.modality] = Some(active);
         }
-        Ok(())
+        Ok(Observation::Hit { x_m, y_m })
     }
 
     /// Advances one tick of `dt_secs` and returns one referent per tracked person, by person id.

@@ -339,8 +339,8 @@ pub fn recognizer(data: &[u8]) {
             }
             Op::Cue(c) => {
                 let persons: Vec<u32> = rec.persons().collect();
-                if rec.observe(core_cue(c, now)).is_err() {
-                    assert_eq!(rec.persons().collect::<Vec<_>>(), persons, "a refused cue adds no person");
+                if rec.observe(core_cue(c, now)).map_or(true, |o| o.hit().is_none()) {
+                    assert_eq!(rec.persons().collect::<Vec<_>>(), persons, "a refused or missing cue adds no person");
                 }
             }
             Op::Step => {

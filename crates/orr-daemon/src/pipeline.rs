@@ -4,7 +4,9 @@
 
 use std::collections::BTreeMap;
 
-use orr_core::{Cue as CoreCue, CueError, Object as CoreObject, ObjectError, Ray, Recognizer, Referent, State};
+use orr_core::{
+    Cue as CoreCue, CueError, Miss, Object as CoreObject, ObjectError, Observation, Ray, Recognizer, Referent, State,
+};
 use orr_msgs::{CUE_KIND_POINT, Cue, Limits, ObjectList, RejectReason, Status};
 
 use crate::config::{Config, TickMode};
@@ -168,13 +170,9 @@ impl Pipeline {
         if let Some(c) = cue.confidence() {
             core = core.with_confidence(c);
         }
-        self.recognizer.observe(core).map_err(cue_rejection)?;
-        let hit_m = match ray {
-            None => [cue.origin[0], cue.origin[1]],
-            Some((o, d)) => match Ray::new(o, d).and_then(|r| r.hit_table()) {
-                Ok(hit) => [hit.x_m, hit.y_m],
-                Err(_) => [o[0], o[1]],
-            },
+        let hit_m = match self.recognizer.observe(core).map_err(cue_rejection)? {
+            Observation::Hit { x_m, y_m } => [x_m, y_m],
+            Observation::Miss(miss) => return Err(miss_rejection(miss)),
         };
         self.cues.insert(
             (cue.person_id, cue.modality),
@@ -329,9 +327,6 @@ fn cue_rejection(e: CueError) -> Rejection {
     let reason = match e {
         CueError::NonFinite { .. } => RejectReason::NonFinite,
         CueError::ZeroDirection { .. } => RejectReason::ZeroDirection,
-        CueError::RayParallel { .. } => RejectReason::RayParallel,
-        CueError::RayAway { .. } => RejectReason::RayAway,
-        CueError::OffTable { .. } => RejectReason::OffTable,
         CueError::UnknownModality { .. } => RejectReason::UnknownModality,
         CueError::InvalidVariance { .. } => RejectReason::InvalidVariance,
         CueError::InvalidConfidence { .. } => RejectReason::InvalidConfidence,
@@ -340,6 +335,17 @@ fn cue_rejection(e: CueError) -> Rejection {
         _ => RejectReason::Other,
     };
     Rejection::new(reason, format!("cue: {e}"))
+}
+
+/// A cue that misses the table is not an error of the recogniser, but the daemon counts it by reason.
+fn miss_rejection(miss: Miss) -> Rejection {
+    let reason = match miss {
+        Miss::Parallel { .. } => RejectReason::RayParallel,
+        Miss::Away { .. } => RejectReason::RayAway,
+        Miss::OffTable { .. } => RejectReason::OffTable,
+        _ => RejectReason::Other,
+    };
+    Rejection::new(reason, format!("cue: {miss}"))
 }
 
 fn object_rejection(e: ObjectError) -> Rejection {

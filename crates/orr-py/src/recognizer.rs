@@ -2,7 +2,7 @@
 
 use numpy::PyArray2;
 use numpy::prelude::*;
-use orr_core::{Cue, Frame, Ray, Recognizer, Referent, State};
+use orr_core::{Cue, Frame, Miss, Ray, Recognizer, Referent, State};
 use pyo3::prelude::*;
 
 use crate::config::PyRecognizerConfig;
@@ -16,9 +16,16 @@ use crate::referent::PyReferent;
 /// Time is the recogniser's own: `step()` advances it by the config's `dt`; a cue is stamped with the current
 /// time unless `stamp_ns` is given, and holds until a newer cue of the same person and modality replaces it or
 /// it is older than the config's `cue_timeout`.
+///
+/// The `observe_*` methods return the hit point `(x, y)` on the table in metres, or `None` when the cue misses
+/// the table (a ray pointing away from it or parallel to it, a hit point farther off it than the margin): an
+/// ordinary outcome, not an error, which changes nothing. `last_miss` then names the reason. Malformed input
+/// (NaN, a zero direction, an unknown modality, a person beyond the bound) raises.
 #[pyclass(name = "Recognizer", module = "orr")]
 pub struct PyRecognizer {
     rec: Recognizer,
+    /// Why the last `observe_*` call missed the table, if it did.
+    last_miss: Option<Miss>,
 }
 
 impl PyRecognizer {
@@ -52,13 +59,16 @@ impl PyRecognizer {
         confidence: Option<f32>,
         stamp_ns: Option<i64>,
         frame: Frame,
-    ) -> PyResult<()> {
+    ) -> PyResult<Option<(f64, f64)>> {
         cue.person_id = person_id;
         cue.variance_m2 = variance;
         cue.confidence = confidence;
         cue.stamp_ns = stamp_ns.unwrap_or_else(|| self.rec.now_ns());
         cue.frame = frame;
-        self.rec.observe(cue).map_err(cue_err)
+        self.last_miss = None;
+        let outcome = self.rec.observe(cue).map_err(cue_err)?;
+        self.last_miss = outcome.miss();
+        Ok(outcome.hit())
     }
 
     /// The person `step()` and `field` report: person 0 if tracked, else the lowest tracked id.
@@ -120,7 +130,7 @@ impl PyRecognizer {
     #[pyo3(signature = (config = None))]
     fn new(config: Option<PyRef<'_, PyRecognizerConfig>>) -> PyResult<Self> {
         let config = config.map_or_else(orr_core::RecognizerConfig::paper, |c| c.0.clone());
-        Ok(Self { rec: Recognizer::new(config).map_err(config_err)? })
+        Ok(Self { rec: Recognizer::new(config).map_err(config_err)?, last_miss: None })
     }
 
     /// A recogniser configured by a TOML file (see `RecognizerConfig.from_toml`).
@@ -128,7 +138,7 @@ impl PyRecognizer {
     fn from_toml(path: std::path::PathBuf) -> PyResult<Self> {
         let text = std::fs::read_to_string(&path)?;
         let config = orr_core::RecognizerConfig::from_toml_str(&text).map_err(config_err)?;
-        Ok(Self { rec: Recognizer::new(config).map_err(config_err)? })
+        Ok(Self { rec: Recognizer::new(config).map_err(config_err)?, last_miss: None })
     }
 
     /// The config in force.
@@ -153,13 +163,21 @@ impl PyRecognizer {
         self.rec.remove_object(id)
     }
 
+    /// Why the last `observe_*` call missed the table: `"ray_away"` (the ray points away from it, e.g. a
+    /// person looking up at the robot), `"ray_parallel"`, or `"off_table"` (the hit point is farther off the
+    /// table than the config's margin); `None` when it hit (or raised).
+    #[getter]
+    fn last_miss(&self) -> Option<&'static str> {
+        self.last_miss.as_ref().map(Miss::reason)
+    }
+
     /// The objects, by id.
     #[getter]
     fn objects(&self) -> Vec<PyTableObject> {
         self.rec.objects().map(|o| PyTableObject(o.clone())).collect()
     }
 
-    /// A gaze hit point `(x, y)` on the table, metres.
+    /// A gaze hit point `(x, y)` on the table, metres; returns it, or `None` if it is off the table (`last_miss`).
     #[pyo3(signature = (x, y, *, person_id = 0, variance = None, confidence = None, stamp_ns = None))]
     fn observe_gaze(
         &mut self,
@@ -169,12 +187,13 @@ impl PyRecognizer {
         variance: Option<f64>,
         confidence: Option<f32>,
         stamp_ns: Option<i64>,
-    ) -> PyResult<()> {
+    ) -> PyResult<Option<(f64, f64)>> {
         let cue = Cue::point(self.modality("gaze")?, x, y);
         self.observe_cue(cue, person_id, variance, confidence, stamp_ns, Frame::Table)
     }
 
-    /// A pointing hit point `(x, y)` on the table, metres.
+    /// A pointing hit point `(x, y)` on the table, metres; returns it, or `None` if it is off the table
+    /// (`last_miss`).
     #[pyo3(signature = (x, y, *, person_id = 0, variance = None, confidence = None, stamp_ns = None))]
     fn observe_pointing(
         &mut self,
@@ -184,12 +203,13 @@ impl PyRecognizer {
         variance: Option<f64>,
         confidence: Option<f32>,
         stamp_ns: Option<i64>,
-    ) -> PyResult<()> {
+    ) -> PyResult<Option<(f64, f64)>> {
         let cue = Cue::point(self.modality("pointing")?, x, y);
         self.observe_cue(cue, person_id, variance, confidence, stamp_ns, Frame::Table)
     }
 
-    /// A gaze ray (origin in metres, direction of any non-zero length), intersected with the table.
+    /// A gaze ray (origin in metres, direction of any non-zero length), intersected with the table; returns the
+    /// hit point `(x, y)` in metres, or `None` when the ray misses the table (`last_miss` says why).
     #[pyo3(signature = (origin, direction, *, person_id = 0, variance = None, confidence = None, stamp_ns = None,
                         frame = "table"))]
     #[allow(clippy::too_many_arguments)]
@@ -202,12 +222,13 @@ impl PyRecognizer {
         confidence: Option<f32>,
         stamp_ns: Option<i64>,
         frame: &str,
-    ) -> PyResult<()> {
+    ) -> PyResult<Option<(f64, f64)>> {
         let cue = Cue::ray(self.modality("gaze")?, ray(origin, direction)?);
         self.observe_cue(cue, person_id, variance, confidence, stamp_ns, parse_frame(frame)?)
     }
 
-    /// A pointing ray (origin in metres, direction of any non-zero length), intersected with the table.
+    /// A pointing ray (origin in metres, direction of any non-zero length), intersected with the table; returns
+    /// the hit point `(x, y)` in metres, or `None` when the ray misses the table (`last_miss` says why).
     #[pyo3(signature = (origin, direction, *, person_id = 0, variance = None, confidence = None, stamp_ns = None,
                         frame = "table"))]
     #[allow(clippy::too_many_arguments)]
@@ -220,12 +241,12 @@ impl PyRecognizer {
         confidence: Option<f32>,
         stamp_ns: Option<i64>,
         frame: &str,
-    ) -> PyResult<()> {
+    ) -> PyResult<Option<(f64, f64)>> {
         let cue = Cue::ray(self.modality("pointing")?, ray(origin, direction)?);
         self.observe_cue(cue, person_id, variance, confidence, stamp_ns, parse_frame(frame)?)
     }
 
-    /// A hit point of any configured modality, named or by index.
+    /// A hit point of any configured modality, named or by index; returns it, or `None` if it is off the table.
     #[pyo3(signature = (modality, x, y, *, person_id = 0, variance = None, confidence = None, stamp_ns = None))]
     #[allow(clippy::too_many_arguments)]
     fn observe_point(
@@ -237,12 +258,13 @@ impl PyRecognizer {
         variance: Option<f64>,
         confidence: Option<f32>,
         stamp_ns: Option<i64>,
-    ) -> PyResult<()> {
+    ) -> PyResult<Option<(f64, f64)>> {
         let cue = Cue::point(self.modality_arg(modality)?, x, y);
         self.observe_cue(cue, person_id, variance, confidence, stamp_ns, Frame::Table)
     }
 
-    /// A ray of any configured modality, named or by index.
+    /// A ray of any configured modality, named or by index; returns the hit point `(x, y)` in metres, or `None`
+    /// when the ray misses the table (`last_miss` says why).
     #[pyo3(signature = (modality, origin, direction, *, person_id = 0, variance = None, confidence = None,
                         stamp_ns = None, frame = "table"))]
     #[allow(clippy::too_many_arguments)]
@@ -256,7 +278,7 @@ impl PyRecognizer {
         confidence: Option<f32>,
         stamp_ns: Option<i64>,
         frame: &str,
-    ) -> PyResult<()> {
+    ) -> PyResult<Option<(f64, f64)>> {
         let cue = Cue::ray(self.modality_arg(modality)?, ray(origin, direction)?);
         self.observe_cue(cue, person_id, variance, confidence, stamp_ns, parse_frame(frame)?)
     }

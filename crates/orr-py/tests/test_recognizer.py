@@ -121,17 +121,6 @@ def twins() -> tuple[orr.Recognizer, orr.Recognizer]:
             "ray direction must be non-zero",
         ),
         (
-            lambda r: r.observe_gaze_ray(origin=(0.5, 0.5, 1.0), direction=(1.0, 0.0, 0.0)),
-            orr.CueError,
-            "ray is parallel to the table",
-        ),
-        (
-            lambda r: r.observe_gaze_ray(origin=(0.5, 0.5, 1.0), direction=(0.0, 0.0, 1.0)),
-            orr.CueError,
-            "ray points away from the table",
-        ),
-        (lambda r: r.observe_pointing(x=5.0, y=0.5), orr.CueError, "off the 2 m x 1 m table"),
-        (
             lambda r: r.observe_pointing(x=0.5, y=0.5, variance=-1.0),
             orr.InvalidParameterError,
             "variance override must be finite and > 0 m^2, got -1",
@@ -160,6 +149,43 @@ def test_a_bad_cue_raises_and_leaves_the_state_intact(bad, kind: type, message: 
     assert message in str(info.value)
     for _ in range(3):
         assert a.step_all() == b.step_all()
+
+
+@pytest.mark.parametrize(
+    ("miss", "reason"),
+    [
+        (lambda r: r.observe_gaze_ray(origin=(0.5, 0.5, 1.0), direction=(0.0, 0.0, 1.0)), "ray_away"),
+        (lambda r: r.observe_gaze_ray(origin=(0.5, 0.5, 1.0), direction=(1.0, 0.0, 0.0)), "ray_parallel"),
+        (lambda r: r.observe_pointing_ray(origin=(0.5, -0.3, 1.0), direction=(0.0, 1.0, -0.1)), "off_table"),
+        (lambda r: r.observe_ray("gaze", origin=(0.5, 0.5, 1.0), direction=(0.0, 0.2, 1.0)), "ray_away"),
+        (lambda r: r.observe_pointing(x=5.0, y=0.5), "off_table"),
+        (lambda r: r.observe_point(1, x=0.5, y=-0.5), "off_table"),
+    ],
+)
+def test_a_cue_that_misses_the_table_returns_none_with_the_reason_and_changes_nothing(miss, reason: str) -> None:  # type: ignore[no-untyped-def]
+    a, b = twins()
+    assert a.last_miss is None
+    assert miss(a) is None
+    assert a.last_miss == reason
+    # A person looking up at the robot is no new person either.
+    assert a.persons == b.persons
+    for _ in range(3):
+        assert a.step_all() == b.step_all()
+
+
+def test_a_cue_that_hits_returns_the_hit_point_and_clears_the_last_miss() -> None:
+    rec = recognizer()
+    assert rec.observe_gaze_ray(origin=(0.5, 0.5, 1.0), direction=(0.0, 0.0, 1.0)) is None
+    assert rec.last_miss == "ray_away"
+    hit = rec.observe_gaze_ray(origin=(1.0, -0.3, 0.8), direction=(0.0, 1.0, -1.0))
+    assert hit is not None and hit == pytest.approx((1.0, 0.5))
+    assert rec.last_miss is None
+    # Within the margin (0.25 m) a point just off the placement area still counts.
+    assert rec.observe_pointing(x=2.2, y=0.5) == (2.2, 0.5)
+    assert rec.observe_pointing(x=5.0, y=0.5) is None
+    with pytest.raises(orr.NonFiniteError):
+        rec.observe_pointing(x=float("nan"), y=0.5)
+    assert rec.last_miss is None
 
 
 def test_too_many_persons() -> None:

@@ -1,6 +1,6 @@
 //! Ray-plane intersection outcomes, transforms, and the builders for the paper's cue sources.
 
-use orr_core::{CueError, Ray, RigidTransform, derived_variance_m2, gaze_ray_from_head_pose, pointing_ray};
+use orr_core::{CueError, Miss, Ray, RigidTransform, derived_variance_m2, gaze_ray_from_head_pose, pointing_ray};
 
 #[test]
 fn a_downward_ray_hits_the_table_where_expected() {
@@ -11,11 +11,14 @@ fn a_downward_ray_hits_the_table_where_expected() {
 }
 
 #[test]
-fn parallel_away_zero_and_nan_rays_are_clear_errors() {
+fn parallel_and_away_rays_miss_with_a_reason_zero_and_nan_rays_are_clear_errors() {
     let parallel = Ray::new([0.5, 0.2, 1.0], [1.0, 0.0, 0.0]).unwrap().hit_table().unwrap_err();
-    assert!(matches!(parallel, CueError::RayParallel { .. }), "{parallel}");
+    assert!(matches!(parallel, Miss::Parallel { .. }), "{parallel}");
+    assert_eq!(parallel.reason(), "ray_parallel");
     let away = Ray::new([0.5, 0.2, 1.0], [0.0, 0.3, 1.0]).unwrap().hit_table().unwrap_err();
+    assert_eq!(away, Miss::Away { origin_z_m: 1.0, direction_z: 1.0 });
     assert_eq!(away.to_string(), "ray points away from the table: origin z = 1 m, direction z = 1");
+    assert_eq!(away.reason(), "ray_away");
     assert!(matches!(Ray::new([0.0; 3], [0.0; 3]), Err(CueError::ZeroDirection { .. })));
     let nan = Ray::new([0.0, f64::NAN, 0.0], [0.0, 0.0, -1.0]).unwrap_err();
     assert_eq!(nan.to_string(), "origin must be finite, got NaN");

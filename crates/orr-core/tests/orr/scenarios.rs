@@ -1,7 +1,8 @@
 //! Scenario tests on the recogniser with the paper preset: the behaviour the paper claims, tick by tick.
 
 use orr_core::{
-    Cue, CueError, GAZE, Object, POINTING, Ray, Recognizer, RecognizerConfig, Referent, State, gaze_ray_from_head_pose,
+    Cue, CueError, GAZE, Miss, Object, Observation, POINTING, Ray, Recognizer, RecognizerConfig, Referent, State,
+    gaze_ray_from_head_pose,
 };
 
 /// The four objects of the paper's Fig. 5 in a row at y = 0.45 m (as orr-sim lays them out).
@@ -163,7 +164,6 @@ fn bad_cues_are_clear_errors_and_leave_the_state_intact() {
         (Cue::point(POINTING, f64::NAN, 0.5), "x_m must be finite, got NaN"),
         (Cue::point(7, 0.5, 0.5), "modality 7 is unknown: 2 modalities are configured (0..2)"),
         (Cue::point(POINTING, 0.5, 0.5).by(9), "person 9 would exceed the bound of 2 tracked persons"),
-        (Cue::point(POINTING, 3.0, 0.5), "hit point (3.000, 0.500) m is more than 0.25 m off the 2 m x 1 m table"),
         (Cue::point(POINTING, 0.5, 0.5).with_variance(-1.0), "variance override must be finite and > 0 m^2, got -1"),
         (Cue::point(POINTING, 0.5, 0.5).with_confidence(2.0), "confidence must be in [0, 1], got 2"),
     ];
@@ -188,6 +188,48 @@ fn bad_cues_are_clear_errors_and_leave_the_state_intact() {
     assert_eq!(rec.persons().collect::<Vec<_>>(), vec![0, 1]);
     let r = tick(&mut rec, &[(POINTING, a)]);
     assert_eq!((r.state, r.object_id), (State::Recognized, Some(1)), "recognition undisturbed: {r:?}");
+}
+
+/// A person who looks up at the robot or points past the table is no error: the cue is an outcome, a miss with
+/// its reason, and nothing changes; a cue that lands reports where.
+#[test]
+fn cues_that_miss_the_table_are_outcomes_and_leave_the_state_intact() {
+    let mut rec = recognizer(false);
+    let a = centre(&rec, 1);
+    ticks_to_recognise(&mut rec, &[(POINTING, a)], 1, 10).unwrap();
+    let before: Vec<f32> = rec.field(0).unwrap().u().to_vec();
+    let now = rec.now_ns();
+    let head = [1.0, -0.3, 0.8];
+    let misses = [
+        (Cue::ray(GAZE, Ray::new(head, [0.0, 0.5, 1.0]).unwrap()), "ray_away", "ray points away from the table"),
+        (Cue::ray(GAZE, Ray::new(head, [0.0, 1.0, 0.0]).unwrap()), "ray_parallel", "ray is parallel to the table"),
+        (Cue::ray(GAZE, Ray::new(head, [0.0, 1.0, -0.2]).unwrap()), "off_table", "is more than 0.25 m off the"),
+        (
+            Cue::point(POINTING, 3.0, 0.5),
+            "off_table",
+            "hit point (3.000, 0.500) m is more than 0.25 m off the 2 m x 1 m table",
+        ),
+    ];
+    for (cue, reason, message) in misses {
+        // A miss by a person never seen does not start tracking them either.
+        for person in [0, 5] {
+            let outcome = rec.observe(cue.at(now).by(person)).unwrap();
+            let miss = outcome.miss().unwrap_or_else(|| panic!("{outcome:?} should miss"));
+            assert_eq!((miss.reason(), outcome.hit()), (reason, None));
+            assert!(miss.to_string().contains(message), "{miss}");
+        }
+    }
+    assert!(matches!(
+        rec.observe(Cue::point(POINTING, 3.0, 0.5).at(now)).unwrap(),
+        Observation::Miss(Miss::OffTable { x_m: 3.0, .. })
+    ));
+    assert_eq!(rec.field(0).unwrap().u(), before.as_slice());
+    assert_eq!(rec.persons().collect::<Vec<_>>(), vec![0]);
+    // Within the margin a hit point is kept, and the outcome names it.
+    let hit = rec.observe(Cue::ray(GAZE, Ray::new(head, [0.0, 1.0, -1.0]).unwrap()).at(now)).unwrap();
+    let (x, y) = hit.hit().unwrap();
+    assert!((x - 1.0).abs() < 1e-12 && (y - 0.5).abs() < 1e-12, "{hit:?}");
+    assert_eq!(rec.observe(Cue::point(POINTING, 2.2, 0.5).at(now)).unwrap(), Observation::Hit { x_m: 2.2, y_m: 0.5 });
 }
 
 #[test]

@@ -294,6 +294,14 @@ class Recognizer:
     def remove_object(self, id: int) -> bool: ...
     @property
     def objects(self) -> List[Object]: ...
+    @property
+    def last_miss(self) -> Optional[str]:
+        """Why the last ``observe_*`` call missed the table: ``"ray_away"`` (the ray points away from it,
+        e.g. a person looking up at the robot), ``"ray_parallel"``, or ``"off_table"`` (the hit point is
+        farther off the table than the config's margin); ``None`` when it hit (or raised)."""
+    # The observe_* methods return the hit point (x, y) on the table in metres, or None when the cue
+    # misses the table (an ordinary outcome that changes nothing; ``last_miss`` names the reason).
+    # Malformed input (NaN, a zero direction, an unknown modality, a person beyond the bound) raises.
     def observe_gaze(
         self,
         x: float,
@@ -303,7 +311,7 @@ class Recognizer:
         variance: Optional[float] = None,
         confidence: Optional[float] = None,
         stamp_ns: Optional[int] = None,
-    ) -> None: ...
+    ) -> Optional[Tuple[float, float]]: ...
     def observe_pointing(
         self,
         x: float,
@@ -313,7 +321,7 @@ class Recognizer:
         variance: Optional[float] = None,
         confidence: Optional[float] = None,
         stamp_ns: Optional[int] = None,
-    ) -> None: ...
+    ) -> Optional[Tuple[float, float]]: ...
     def observe_gaze_ray(
         self,
         origin: Sequence[float],
@@ -324,7 +332,7 @@ class Recognizer:
         confidence: Optional[float] = None,
         stamp_ns: Optional[int] = None,
         frame: str = "table",
-    ) -> None: ...
+    ) -> Optional[Tuple[float, float]]: ...
     def observe_pointing_ray(
         self,
         origin: Sequence[float],
@@ -335,7 +343,7 @@ class Recognizer:
         confidence: Optional[float] = None,
         stamp_ns: Optional[int] = None,
         frame: str = "table",
-    ) -> None: ...
+    ) -> Optional[Tuple[float, float]]: ...
     def observe_point(
         self,
         modality: Union[int, str],
@@ -346,7 +354,7 @@ class Recognizer:
         variance: Optional[float] = None,
         confidence: Optional[float] = None,
         stamp_ns: Optional[int] = None,
-    ) -> None: ...
+    ) -> Optional[Tuple[float, float]]: ...
     def observe_ray(
         self,
         modality: Union[int, str],
@@ -358,7 +366,7 @@ class Recognizer:
         confidence: Optional[float] = None,
         stamp_ns: Optional[int] = None,
         frame: str = "table",
-    ) -> None: ...
+    ) -> Optional[Tuple[float, float]]: ...
     def step(self) -> Referent: ...
     def step_all(self) -> List[Referent]: ...
     def step_at(self, now_ns: int) -> List[Referent]: ...
