@@ -9,7 +9,6 @@ use crate::array::{f32_2d, readonly_view, shape_str};
 use crate::errors::{InvalidParameterError, KernelError, OrrError, ShapeError, dnf_err};
 use crate::kernel::PyKernel;
 use crate::params::PyFieldParams;
-use crate::recognizer::PyRecognizer;
 
 /// A field on a grid of `shape = (rows, cols)` cells of `cell_size_m` metres; row `r` is along y, column `c` along x.
 ///
@@ -26,8 +25,18 @@ pub struct PyField {
 enum Inner {
     /// A field of its own.
     Owned(Box<Field>),
-    /// The field of one person inside a recogniser.
-    Person { recognizer: Py<PyRecognizer>, person_id: u32 },
+    /// The field of one person inside another object (a recogniser).
+    Person { source: Box<dyn FieldSource>, person_id: u32 },
+}
+
+/// An object that holds the fields of persons, such as `orr.Recognizer`; a `Field` of a person reads through
+/// it on every access. (A trait, so that this file needs nothing of the recogniser's.)
+pub(crate) trait FieldSource: Send + Sync {
+    /// Calls `f` with the field of `person_id`, or does not call it if that person is not tracked.
+    ///
+    /// # Errors
+    /// When the source cannot be borrowed (it is being changed).
+    fn with_field(&self, py: Python<'_>, person_id: u32, f: &mut dyn FnMut(&Field)) -> PyResult<()>;
 }
 
 pub(crate) fn border_name(border: Border) -> &'static str {
@@ -73,21 +82,21 @@ fn overlaps(a: &[f32], b: &[f32]) -> bool {
 }
 
 impl PyField {
-    /// The field of `person_id` inside `recognizer`, read through on every access.
-    pub(crate) fn of_person(recognizer: Py<PyRecognizer>, person_id: u32) -> Self {
-        Self { inner: Inner::Person { recognizer, person_id } }
+    /// The field of `person_id` inside `source`, read through on every access.
+    pub(crate) fn of_person(source: impl FieldSource + 'static, person_id: u32) -> Self {
+        Self { inner: Inner::Person { source: Box::new(source), person_id } }
     }
 
     /// Runs `f` on the core field, wherever it lives.
     fn with<R>(&self, py: Python<'_>, f: impl FnOnce(&Field) -> R) -> PyResult<R> {
         match &self.inner {
             Inner::Owned(field) => Ok(f(field)),
-            Inner::Person { recognizer, person_id } => {
-                let rec = recognizer.bind(py).try_borrow()?;
-                let field = rec.core().field(*person_id).ok_or_else(|| {
+            Inner::Person { source, person_id } => {
+                let (mut f, mut out) = (Some(f), None);
+                source.with_field(py, *person_id, &mut |field| out = f.take().map(|f| f(field)))?;
+                out.ok_or_else(|| {
                     OrrError::new_err(format!("person {person_id} is no longer tracked by the recognizer"))
-                })?;
-                Ok(f(field))
+                })
             }
         }
     }

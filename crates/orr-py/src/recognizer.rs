@@ -1,5 +1,6 @@
 //! `orr.Recognizer`: objects and cues in, one field per person, a referent per person per tick out.
 
+use dnf_core::Field;
 use numpy::PyArray2;
 use numpy::prelude::*;
 use orr_core::{Cue, Frame, Miss, Ray, Recognizer, Referent, State};
@@ -7,7 +8,7 @@ use pyo3::prelude::*;
 
 use crate::config::PyRecognizerConfig;
 use crate::errors::{CueError, InvalidParameterError, config_err, cue_err, object_err, time_err};
-use crate::field::PyField;
+use crate::field::{FieldSource, PyField};
 use crate::object::PyTableObject;
 use crate::referent::PyReferent;
 
@@ -28,12 +29,17 @@ pub struct PyRecognizer {
     last_miss: Option<Miss>,
 }
 
-impl PyRecognizer {
-    /// The core recogniser.
-    pub(crate) fn core(&self) -> &Recognizer {
-        &self.rec
+/// A recogniser's `Field` reads the person's field through the recogniser.
+impl FieldSource for Py<PyRecognizer> {
+    fn with_field(&self, py: Python<'_>, person_id: u32, f: &mut dyn FnMut(&Field)) -> PyResult<()> {
+        if let Some(field) = self.bind(py).try_borrow()?.rec.field(person_id) {
+            f(field);
+        }
+        Ok(())
     }
+}
 
+impl PyRecognizer {
     fn modality(&self, name: &str) -> PyResult<usize> {
         self.rec.config().modality_index(name).ok_or_else(|| {
             CueError::new_err(format!(
