@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Sets up the ROS 1 side on a fresh Debian machine: the Debian ROS packages (when missing), and a virtual
 # environment `.venv-ros` made with Debian's own /usr/bin/python3 and --system-site-packages, so that it
-# sees rospy (which Debian installs for that interpreter only) and also holds the `orr` wheel, iceoryx2 and
-# pytest. The bridge runs as `.venv-ros/bin/python -m orr.ros`; docs/ROS.md describes it.
+# sees rospy (which Debian installs for that interpreter only) and also holds the `orr` wheel with its `ros`
+# extra (iceoryx2) and pytest. The bridge runs as `.venv-ros/bin/python -m orr.ros`; docs/ROS.md describes it.
 #
 # Idempotent, quiet and fast on re-runs: apt runs only when a package is missing, the tools are installed
 # only when their pins change (a stamp file in the venv records them), and the wheel is built by maturin in
@@ -57,7 +57,6 @@ tools=(
     "numpy>=1.22"
     "pytest>=7"
     "mypy>=1.10"
-    "iceoryx2==0.10.0"
 )
 stamp="$venv/.orr-ros-tools"
 if [ "$(cat "$stamp" 2>/dev/null || true)" != "${tools[*]}" ]; then
@@ -71,4 +70,5 @@ fi
 #    directory; --force-reinstall --no-deps so that a changed source tree always replaces the installed copy.
 echo "ros-setup: building and installing crates/orr-py into .venv-ros"
 "${pip[@]}" --no-build-isolation --force-reinstall --no-deps "$root/crates/orr-py"
+"${pip[@]}" --no-build-isolation "$root/crates/orr-py[ros]" # the bridge's dependencies: the `ros` extra (iceoryx2)
 "$vpy" -c 'import orr, orr.ros, rospy; print(f"ros-setup: orr {orr.__version__} with rospy in .venv-ros")'
