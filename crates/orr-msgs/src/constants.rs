@@ -30,7 +30,7 @@ wire_constants! {
     /// Size in bytes of [`Object::label`](crate::Object::label) (UTF-8, NUL-padded, not necessarily NUL-terminated).
     pub const LABEL_LEN: usize = 32;
     /// Length of [`Status::rejected_by_reason`](crate::Status::rejected_by_reason): one counter per [`RejectReason`](crate::RejectReason).
-    pub const REJECT_REASON_COUNT: usize = 16;
+    pub const REJECT_REASON_COUNT: usize = 17;
 
     /// Publishers per service: many perception processes feed one daemon.
     pub const MAX_PUBLISHERS: usize = 16;

@@ -83,7 +83,7 @@ const _: () = assert!(size_of::<Object>() == 64);
 const _: () = assert!(size_of::<ObjectList>() == 4112);
 const _: () = assert!(size_of::<Referent>() == 72);
 const _: () = assert!(size_of::<FieldInfo>() == 48);
-const _: () = assert!(size_of::<Status>() == 216);
+const _: () = assert!(size_of::<Status>() == 224);
 
 static LAYOUT: [TypeLayout; 6] =
     [Cue::LAYOUT, Object::LAYOUT, ObjectList::LAYOUT, Referent::LAYOUT, FieldInfo::LAYOUT, Status::LAYOUT];

@@ -125,7 +125,7 @@ mod tests {
             assert!(version.parse::<u32>().is_ok_and(|v| v >= 1), "{constant}");
         }
         for t in layout() {
-            assert_eq!(t.type_name, format!("orr::{}.v1", t.name));
+            assert!(t.type_name.starts_with(&format!("orr::{}.v", t.name)), "{}", t.type_name);
         }
     }
 
@@ -320,7 +320,7 @@ mod tests {
             assert_eq!(RejectReason::from_u8(i as u8), Some(*r));
             assert_eq!(RejectReason::from_name(r.name()), Some(*r));
         }
-        assert_eq!(RejectReason::from_u8(16), None);
+        assert_eq!(RejectReason::from_u8(REJECT_REASON_COUNT as u8), None);
         assert_eq!(RejectReason::from_name("nope"), None);
         let mut s = Status::default();
         s.record_rejection(RejectReason::RayAway);

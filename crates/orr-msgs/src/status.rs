@@ -39,6 +39,9 @@ wire_enum! {
         InvalidConfidence = 14 => "invalid_confidence",
         /// Any other reason (see the daemon's log).
         Other = 15 => "other",
+        /// The stamp is older than the daemon's clock by more than the cue timeout (usually a publisher that
+        /// stamps with a monotonic clock instead of `CLOCK_REALTIME`).
+        StampStale = 16 => "stamp_stale",
     }
 }
 
@@ -54,9 +57,9 @@ const _: () = assert!(RejectReason::ALL.len() == REJECT_REASON_COUNT);
 
 wire_struct! {
     /// The daemon's counters, published on `<prefix>/status` (history 1) about once a second. All
-    /// counters count since the daemon started. 216 bytes, alignment 8.
+    /// counters count since the daemon started. 224 bytes, alignment 8.
     #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-    #[type_name("orr::Status.v1")]
+    #[type_name("orr::Status.v2")]
     pub struct Status {
         /// Time of publication: ns since the Unix epoch, `CLOCK_REALTIME`, the daemon's clock.
         pub stamp_ns: i64,

@@ -77,6 +77,7 @@ __all__ = [
     "REJECT_REASON_NAMES",
     "REJECT_STAMP_BACKWARDS",
     "REJECT_STAMP_IN_FUTURE",
+    "REJECT_STAMP_STALE",
     "REJECT_UNKNOWN_KIND",
     "REJECT_UNKNOWN_MODALITY",
     "REJECT_ZERO_DIRECTION",
@@ -128,7 +129,7 @@ MAX_OBJECTS: int = 64
 """Capacity of ``ObjectList.objects``; a longer list cannot be sent."""
 LABEL_LEN: int = 32
 """Size in bytes of ``Object.label`` (UTF-8, NUL-padded, not necessarily NUL-terminated)."""
-REJECT_REASON_COUNT: int = 16
+REJECT_REASON_COUNT: int = 17
 """Length of ``Status.rejected_by_reason``: one counter per ``RejectReason``."""
 MAX_PUBLISHERS: int = 16
 """Publishers per service: many perception processes feed one daemon."""
@@ -176,6 +177,10 @@ class RejectReason(enum.IntEnum):
     """The confidence flag is set but the confidence is outside 0..=1."""
     OTHER = 15
     """Any other reason (see the daemon's log)."""
+    STAMP_STALE = 16
+    """The stamp is older than the daemon's clock by more than the cue timeout (usually a publisher
+    that stamps with a monotonic clock instead of ``CLOCK_REALTIME``).
+    """
 
     @property
     def reason_name(self) -> str:
@@ -199,6 +204,7 @@ REJECT_STAMP_BACKWARDS = RejectReason.STAMP_BACKWARDS
 REJECT_INVALID_VARIANCE = RejectReason.INVALID_VARIANCE
 REJECT_INVALID_CONFIDENCE = RejectReason.INVALID_CONFIDENCE
 REJECT_OTHER = RejectReason.OTHER
+REJECT_STAMP_STALE = RejectReason.STAMP_STALE
 
 
 def state_name(state: int) -> Optional[str]:
@@ -736,7 +742,7 @@ class FieldInfo(ctypes.Structure):
 
 class Status(ctypes.Structure):
     """The daemon's counters, published on ``<prefix>/status`` (history 1) about once a second. All
-    counters count since the daemon started. 216 bytes, alignment 8.
+    counters count since the daemon started. 224 bytes, alignment 8.
 
     Fields (byte offset, type):
 
@@ -749,12 +755,12 @@ class Status(ctypes.Structure):
     - ``accepted_objects`` (40, u64): Object list messages accepted.
     - ``rejected_total`` (48, u64): Messages (cues and object lists) rejected, for any reason; the
       sum of ``rejected_by_reason``.
-    - ``rejected_by_reason`` (56, u64[16]): Rejected messages per reason, indexed by
+    - ``rejected_by_reason`` (56, u64[17]): Rejected messages per reason, indexed by
       ``RejectReason`` value.
-    - ``referents_published`` (184, u64): Referent messages published.
-    - ``fields_published`` (192, u64): Field messages published.
-    - ``ticks`` (200, u64): Recogniser ticks run.
-    - ``tick_overruns`` (208, u64): Ticks that started late because the previous one overran its
+    - ``referents_published`` (192, u64): Referent messages published.
+    - ``fields_published`` (200, u64): Field messages published.
+    - ``ticks`` (208, u64): Recogniser ticks run.
+    - ``tick_overruns`` (216, u64): Ticks that started late because the previous one overran its
       period.
     """
 
@@ -766,7 +772,7 @@ class Status(ctypes.Structure):
         ("accepted_cues", ctypes.c_uint64),
         ("accepted_objects", ctypes.c_uint64),
         ("rejected_total", ctypes.c_uint64),
-        ("rejected_by_reason", ctypes.c_uint64 * 16),
+        ("rejected_by_reason", ctypes.c_uint64 * 17),
         ("referents_published", ctypes.c_uint64),
         ("fields_published", ctypes.c_uint64),
         ("ticks", ctypes.c_uint64),
@@ -788,7 +794,7 @@ class Status(ctypes.Structure):
     @staticmethod
     def type_name() -> str:
         """The iceoryx2 type name, the same as the Rust ``#[type_name]``."""
-        return "orr::Status.v1"
+        return "orr::Status.v2"
 
     def rejected(self, reason: Union[str, int]) -> int:
         """Messages rejected for ``reason``: a name like ``"non_finite"`` or a RejectReason.
@@ -883,7 +889,7 @@ STATUS_SETTINGS = PubSubSettings(
     subscriber_max_buffer_size=4,
     history_size=1,
 )
-"""``<prefix>/status``: payload ``orr::Status.v1``."""
+"""``<prefix>/status``: payload ``orr::Status.v2``."""
 INPUT_EVENT_SETTINGS = EventSettings(max_notifiers=16, max_listeners=16, max_nodes=36)
 """The event services paired with ``<prefix>/cues`` and ``<prefix>/objects``."""
 
