@@ -50,8 +50,9 @@ fn py_doc(doc: &str) -> String {
         }
     }
     text.push_str(rest);
-    // Rust paths read as Python attributes: `Cue::kind` is `Cue.kind`.
-    let text = text.replace("::", ".").replace(['`', '\u{1}'], "``").replace('\\', "\\\\");
+    // Rust paths read as Python attributes (`Cue::kind` is `Cue.kind`); a turbofish (`::<T>`) stays Rust.
+    let text = text.replace("::<", "\u{2}").replace("::", ".").replace('\u{2}', "::<");
+    let text = text.replace(['`', '\u{1}'], "``").replace('\\', "\\\\");
     assert!(!text.contains("\"\"\""), "a doc comment holds a triple quote: {doc}");
     let lines: Vec<&str> = text.lines().map(str::trim).collect();
     let paragraphs: Vec<String> =
@@ -244,7 +245,7 @@ pub fn mirror() -> String {
         "Event service settings for the pairing of an input service.",
         &INPUT_EVENT_SETTINGS.fields(),
     );
-    body.push('\n');
+    body.push_str("\n\n");
     for s in SERVICE_SPECS {
         let header = if s.user_header == "()" { String::new() } else { format!(", user header ``{}``", s.user_header) };
         let event = if s.paired_event { ", paired with an event service of the same name" } else { "" };

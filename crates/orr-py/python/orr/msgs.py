@@ -693,7 +693,7 @@ class FieldInfo(ctypes.Structure):
     frame (rows along y, columns along x). 48 bytes, alignment 8.
 
     In iceoryx2 the user header is a second, fixed-size type of a publish-subscribe service:
-    ``node.service_builder(&name).publish_subscribe.<[f32]>().user_header.<FieldInfo>()`` on the
+    ``node.service_builder(&name).publish_subscribe::<[f32]>().user_header::<FieldInfo>()`` on the
     Rust side, ``.publish_subscribe(iox2.Slice[ctypes.c_float]).user_header(FieldInfo)`` in Python.
     Its type name, size and alignment are part of the service's identity like the payload's; a
     sender fills it through ``sample.user_header_mut()``, a receiver reads
@@ -847,6 +847,7 @@ class EventSettings(NamedTuple):
         for name, value in self._asdict().items():
             builder = getattr(builder, name)(value)
         return builder
+
 
 OBJECTS_SETTINGS = PubSubSettings(
     max_publishers=16,
