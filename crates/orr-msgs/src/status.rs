@@ -57,7 +57,8 @@ const _: () = assert!(RejectReason::ALL.len() == REJECT_REASON_COUNT);
 
 wire_struct! {
     /// The daemon's counters, published on `<prefix>/status` (history 1) about once a second. All
-    /// counters count since the daemon started. 224 bytes, alignment 8.
+    /// counters count since the daemon started. 224 bytes, alignment 8. `.v2` since `stamp_stale`
+    /// (reason 16) lengthened `rejected_by_reason` from 16 to 17 slots.
     #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
     #[type_name("orr::Status.v2")]
     pub struct Status {

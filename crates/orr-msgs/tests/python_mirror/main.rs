@@ -3,7 +3,7 @@
 //! `ORR_BLESS=1`), another has Python itself describe the `ctypes` structures it defines and
 //! checks them against the Rust types: type names, sizes, alignments, field names, types, offsets
 //! and sizes, plus the constants, reject reason names and service settings. That one is skipped
-//! (with a message) when `python3` is not on PATH, unless `ORR_REQUIRE_PYTHON=1`: then it fails.
+//! (with a message) when `python3` is not on PATH.
 
 mod generate;
 
@@ -105,11 +105,8 @@ fn generated_mirror_is_up_to_date() {
 #[test]
 fn python_mirror_agrees_with_rust() {
     let Some(python) = python_description() else {
-        // The test command sets ORR_REQUIRE_PYTHON=1, as for the end-to-end Python tests: CI cannot pass without.
-        assert!(
-            std::env::var_os("ORR_REQUIRE_PYTHON").is_none_or(|v| v != "1"),
-            "ORR_REQUIRE_PYTHON=1 but python3 is not on PATH"
-        );
+        let required = std::env::var_os("ORR_REQUIRE_PYTHON").is_some_and(|v| v == "1");
+        assert!(!required, "ORR_REQUIRE_PYTHON=1 (scripts/test.sh) but python3 is not on PATH");
         println!("skipped: python3 is not on PATH");
         return;
     };

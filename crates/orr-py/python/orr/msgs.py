@@ -742,7 +742,8 @@ class FieldInfo(ctypes.Structure):
 
 class Status(ctypes.Structure):
     """The daemon's counters, published on ``<prefix>/status`` (history 1) about once a second. All
-    counters count since the daemon started. 224 bytes, alignment 8.
+    counters count since the daemon started. 224 bytes, alignment 8. ``.v2`` since ``stamp_stale``
+    (reason 16) lengthened ``rejected_by_reason`` from 16 to 17 slots.
 
     Fields (byte offset, type):
 
