@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Sets up the ROS 1 side on a fresh Debian machine: the Debian ROS packages (when missing), and a virtual
 # environment `.venv-ros` made with Debian's own /usr/bin/python3 and --system-site-packages, so that it
-# sees rospy (which Debian installs for that interpreter only) and also holds the `orr` wheel with its `ros`
-# extra (iceoryx2) and pytest. The bridge runs as `.venv-ros/bin/python -m orr.ros`; docs/ROS.md describes it.
+# sees rospy (which Debian installs for that interpreter only) and also holds the `orr` wheel, iceoryx2 and
+# pytest. The bridge runs as `.venv-ros/bin/python -m orr.ros`; docs/ROS.md describes it.
 #
 # Idempotent, quiet and fast on re-runs: apt runs only when a package is missing, the tools are installed
 # only when their pins change (a stamp file in the venv records them), and the wheel is built by maturin in
