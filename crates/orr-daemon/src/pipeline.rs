@@ -77,7 +77,6 @@ pub struct Pipeline {
     labels: BTreeMap<u32, String>,
     cues: BTreeMap<(u32, u8), CueView>,
     referents: Vec<orr_msgs::Referent>,
-    tick: u64,
     tick_mode: TickMode,
     last_dt_secs: f64,
 }
@@ -102,7 +101,6 @@ impl Pipeline {
             labels: BTreeMap::new(),
             cues: BTreeMap::new(),
             referents: Vec::new(),
-            tick: 0,
             tick_mode: config.daemon.tick_mode,
             last_dt_secs: 0.0,
         })
@@ -150,12 +148,7 @@ impl Pipeline {
     fn accept_cue(&mut self, cue: &Cue, recv_ns: i64) -> Result<(), Rejection> {
         cue.validate(&self.limits)
             .map_err(|reason| Rejection::new(reason, describe_wire_cue(reason, cue, &self.limits)))?;
-        if cue.stamp_ns > recv_ns.saturating_add(self.tolerance_ns) {
-            return Err(Rejection::new(
-                RejectReason::StampInFuture,
-                format!("cue stamp is {:.3} s ahead of the daemon's clock", (cue.stamp_ns - recv_ns) as f64 * 1e-9),
-            ));
-        }
+        self.check_stamp("cue", cue.stamp_ns, recv_ns)?;
         let modality = usize::from(cue.modality);
         let (core, ray) = if cue.kind == CUE_KIND_POINT {
             (CoreCue::point(modality, cue.origin[0], cue.origin[1]), None)
@@ -178,6 +171,17 @@ impl Pipeline {
             (cue.person_id, cue.modality),
             CueView { person_id: cue.person_id, modality: cue.modality, hit_m, ray, stamp_ns: cue.stamp_ns },
         );
+        Ok(())
+    }
+
+    /// Checks the stamp of a `what` received at `recv_ns` against the daemon's clock.
+    fn check_stamp(&self, what: &str, stamp_ns: i64, recv_ns: i64) -> Result<(), Rejection> {
+        if stamp_ns > recv_ns.saturating_add(self.tolerance_ns) {
+            return Err(Rejection::new(
+                RejectReason::StampInFuture,
+                format!("{what} stamp is {:.3} s ahead of the daemon's clock", (stamp_ns - recv_ns) as f64 * 1e-9),
+            ));
+        }
         Ok(())
     }
 
@@ -205,15 +209,7 @@ impl Pipeline {
             };
             Rejection::new(reason, detail)
         })?;
-        if list.stamp_ns > recv_ns.saturating_add(self.tolerance_ns) {
-            return Err(Rejection::new(
-                RejectReason::StampInFuture,
-                format!(
-                    "object list stamp is {:.3} s ahead of the daemon's clock",
-                    (list.stamp_ns - recv_ns) as f64 * 1e-9
-                ),
-            ));
-        }
+        self.check_stamp("object list", list.stamp_ns, recv_ns)?;
         if let Some(last) = self.last_objects_stamp_ns.filter(|last| list.stamp_ns < *last) {
             return Err(Rejection::new(
                 RejectReason::StampBackwards,
@@ -245,12 +241,12 @@ impl Pipeline {
         let now_ns = now_ns.max(prev_ns);
         let dt_secs = field_dt_secs(self.tick_mode, self.recognizer.config().dt_secs, prev_ns, now_ns);
         self.last_dt_secs = dt_secs;
-        self.tick += 1;
         self.status.ticks += 1;
-        let tick = self.tick;
         self.referents.clear();
-        if let Ok(referents) = self.recognizer.step_for(now_ns, dt_secs) {
-            self.referents.extend(referents.iter().map(|r| to_wire(r, tick)));
+        // Cannot fail: the time is held at the recogniser's and `field_dt_secs` is always > 0.
+        if self.recognizer.step_for(now_ns, dt_secs).is_ok() {
+            let tick = self.recognizer.tick();
+            self.referents.extend(self.recognizer.referents().iter().map(|r| to_wire(r, tick)));
         }
         let persons: Vec<u32> = self.recognizer.persons().collect();
         self.cues.retain(|(p, _), _| persons.contains(p));
@@ -274,7 +270,16 @@ impl Pipeline {
 
     /// The daemon's tick counter (the same as [`orr_msgs::Referent::tick`] of the last tick).
     pub fn tick_count(&self) -> u64 {
-        self.tick
+        self.recognizer.tick()
+    }
+
+    /// Moves the recogniser to a new `[recognizer]` table between two ticks, keeping the fields' state (see
+    /// [`Recognizer::reconfigure`]); the service and `replay` both come here, at the same place in the inputs.
+    ///
+    /// # Errors
+    /// The recogniser's refusal: a broken rule or a value that needs a rebuild; nothing changes then.
+    pub fn reconfigure(&mut self, config: &orr_core::RecognizerConfig) -> Result<(), orr_core::ConfigError> {
+        self.recognizer.reconfigure(config.clone())
     }
 }
 
