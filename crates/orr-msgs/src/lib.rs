@@ -127,6 +127,7 @@ mod tests {
         for t in layout() {
             assert!(t.type_name.starts_with(&format!("orr::{}.v", t.name)), "{}", t.type_name);
         }
+        assert_eq!(Referent::TYPE_NAME, "orr::Referent.v2", "v2: byte 68 became `clarify`");
     }
 
     #[test]
@@ -296,11 +297,16 @@ mod tests {
             peak_x_m: 0.0,
             peak_y_m: 0.0,
             peak_u: 1.0,
-            _reserved0: [0; 4],
+            clarify: 1,
+            _reserved0: [0; 3],
         };
         assert_eq!(r.object(), Some(5));
         assert_eq!(r.candidate(), None);
         assert_eq!(r.runner_up(), Some(2));
+        assert_eq!(r.clarify_pair(), None, "no pair without a valid candidate");
+        r.has_candidate = 1;
+        assert_eq!(r.clarify_pair(), Some([9, 2]));
+        r.has_candidate = 0;
         assert_eq!(r.state_name(), Some("recognized"));
         r.state = 9;
         assert_eq!(r.state_name(), None);

@@ -28,7 +28,7 @@ wire_struct! {
     /// The recogniser's report for one person at one tick. Published on `<prefix>/referents`, one per
     /// configured person per tick. 72 bytes, alignment 8.
     #[derive(Debug, Clone, Copy, PartialEq, Default)]
-    #[type_name("orr::Referent.v1")]
+    #[type_name("orr::Referent.v2")]
     pub struct Referent {
         /// Time of the tick: ns since the Unix epoch, `CLOCK_REALTIME`, the daemon's clock.
         pub stamp_ns: i64,
@@ -63,8 +63,12 @@ wire_struct! {
         pub peak_y_m: f64,
         /// Field activation at the maximum, unitless (the field's own units).
         pub peak_u: f32,
+        /// 1: "this one or that one?" - the candidate and the runner-up have stayed close in evidence
+        /// for the configured time (`recognition.clarify_secs`); `candidate_id` and `runner_up_id` name
+        /// both. Else 0. (New in v2: byte 68 was reserved in v1.)
+        pub clarify: u8,
         /// Reserved, zero.
-        pub _reserved0: [u8; 4],
+        pub _reserved0: [u8; 3],
     }
 }
 
@@ -85,6 +89,16 @@ impl Referent {
     #[must_use]
     pub const fn runner_up(&self) -> Option<u32> {
         if self.has_runner_up != 0 { Some(self.runner_up_id) } else { None }
+    }
+
+    /// The two objects to ask about, `[candidate, runner-up]`, when `clarify` is set.
+    #[must_use]
+    pub const fn clarify_pair(&self) -> Option<[u32; 2]> {
+        if self.clarify != 0 && self.has_candidate != 0 && self.has_runner_up != 0 {
+            Some([self.candidate_id, self.runner_up_id])
+        } else {
+            None
+        }
     }
 
     /// See [`state_name`].
