@@ -57,7 +57,6 @@ tools=(
     "numpy>=1.22"
     "pytest>=7"
     "mypy>=1.10"
-    "iceoryx2==0.10.0"
 )
 stamp="$venv/.orr-ros-tools"
 if [ "$(cat "$stamp" 2>/dev/null || true)" != "${tools[*]}" ]; then
@@ -71,4 +70,5 @@ fi
 #    directory; --force-reinstall --no-deps so that a changed source tree always replaces the installed copy.
 echo "ros-setup: building and installing crates/orr-py into .venv-ros"
 "${pip[@]}" --no-build-isolation --force-reinstall --no-deps "$root/crates/orr-py"
+"${pip[@]}" --no-build-isolation "$root/crates/orr-py[ros]" # the bridge's dependencies: the `ros` extra (iceoryx2)
 "$vpy" -c 'import orr, orr.ros, rospy; print(f"ros-setup: orr {orr.__version__} with rospy in .venv-ros")'

@@ -326,7 +326,7 @@ mod tests {
             assert_eq!(RejectReason::from_u8(i as u8), Some(*r));
             assert_eq!(RejectReason::from_name(r.name()), Some(*r));
         }
-        assert_eq!(RejectReason::from_u8(16), None);
+        assert_eq!(RejectReason::from_u8(REJECT_REASON_COUNT as u8), None);
         assert_eq!(RejectReason::from_name("nope"), None);
         let mut s = Status::default();
         s.record_rejection(RejectReason::RayAway);

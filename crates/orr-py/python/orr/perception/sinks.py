@@ -85,11 +85,14 @@ class RecognizerSink:
             for kind, ray in _rays(person):
                 observe = rec.observe_pointing_ray if kind == "pointing" else rec.observe_gaze_ray
                 try:
-                    # Today a ray that misses the table raises CueError; later versions return None for it.
-                    observe(ray.origin, ray.direction, person_id=person.person_id)
-                    self.sent += 1
+                    # A ray that misses the table returns None (rec.last_miss says why); a malformed one raises.
+                    hit = observe(ray.origin, ray.direction, person_id=person.person_id)
                 except CueError:
+                    hit = None
+                if hit is None:
                     self.missed += 1
+                else:
+                    self.sent += 1
         refs: List[Any] = []
         while rec.now_ns + self._dt_ns <= time_ns - self._t0_ns:
             refs.extend(rec.step_all())
