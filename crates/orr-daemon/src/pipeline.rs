@@ -70,6 +70,7 @@ pub struct Pipeline {
     recognizer: Recognizer,
     limits: Limits,
     tolerance_ns: i64,
+    stale_after_ns: i64,
     status: Status,
     last_objects_stamp_ns: Option<i64>,
     labels: BTreeMap<u32, String>,
@@ -94,6 +95,7 @@ impl Pipeline {
             recognizer,
             limits,
             tolerance_ns: (config.daemon.stamp_tolerance_secs * 1e9).round() as i64,
+            stale_after_ns: (config.recognizer.cue_timeout_secs * 1e9).round() as i64,
             status: Status::default(),
             last_objects_stamp_ns: None,
             labels: BTreeMap::new(),
@@ -176,12 +178,28 @@ impl Pipeline {
         Ok(())
     }
 
-    /// Checks the stamp of a `what` received at `recv_ns` against the daemon's clock.
+    /// Checks the stamp of a `what` received at `recv_ns` against the daemon's clock: at most
+    /// `daemon.stamp_tolerance_secs` ahead of it ([`RejectReason::StampInFuture`]) and at most
+    /// `recognizer.cue_timeout_secs` behind it ([`RejectReason::StampStale`]: such a cue could never stimulate).
     fn check_stamp(&self, what: &str, stamp_ns: i64, recv_ns: i64) -> Result<(), Rejection> {
+        let ahead_secs = (i128::from(stamp_ns) - i128::from(recv_ns)) as f64 * 1e-9;
         if stamp_ns > recv_ns.saturating_add(self.tolerance_ns) {
             return Err(Rejection::new(
                 RejectReason::StampInFuture,
-                format!("{what} stamp is {:.3} s ahead of the daemon's clock", (stamp_ns - recv_ns) as f64 * 1e-9),
+                format!("{what} stamp is {ahead_secs:.3} s ahead of the daemon's clock"),
+            ));
+        }
+        if stamp_ns < recv_ns.saturating_sub(self.stale_after_ns) {
+            return Err(Rejection::new(
+                RejectReason::StampStale,
+                format!(
+                    "{what} stamp {stamp_ns} ns is {:.3} s behind the daemon's clock, more than \
+                     recognizer.cue_timeout_secs = {} s: stamp with CLOCK_REALTIME, ns since the Unix epoch \
+                     (Python: time.time_ns(), not time.monotonic_ns(); C++: std::chrono::system_clock, not \
+                     steady_clock)",
+                    -ahead_secs,
+                    self.stale_after_ns as f64 * 1e-9
+                ),
             ));
         }
         Ok(())

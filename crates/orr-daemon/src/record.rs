@@ -40,7 +40,7 @@ const OBJECTS_SCHEMA: &str = r#"{"title": "orr.ObjectListRecord", "type": "objec
 const TICK_SCHEMA: &str = r#"{"title": "orr.Tick", "type": "object", "description": "A recogniser tick: it ran at now_ns after the first `inputs` inputs (by seq)", "properties": {"tick": {"type": "integer"}, "now_ns": {"type": "integer"}, "inputs": {"type": "integer"}}}"#;
 const REFERENT_SCHEMA: &str = r#"{"title": "orr.Referent", "type": "object", "description": "orr::Referent.v1 as JSON; raw is the base64 of its bytes", "properties": {"raw": {"type": "string", "contentEncoding": "base64"}, "tick": {"type": "integer"}, "stamp_ns": {"type": "integer"}, "person_id": {"type": "integer"}, "state": {"type": "string"}, "object_id": {"type": ["integer", "null"]}, "label": {"type": ["string", "null"]}, "candidate_id": {"type": ["integer", "null"]}, "streak": {"type": "integer"}, "confidence": {"type": "number"}, "ambiguity": {"type": "number"}, "runner_up_id": {"type": ["integer", "null"]}, "peak_x_m": {"type": "number"}, "peak_y_m": {"type": "number"}, "peak_u": {"type": "number"}}}"#;
 const STATUS_SCHEMA: &str =
-    r#"{"title": "orr.Status", "type": "object", "description": "orr::Status.v1 counters as JSON"}"#;
+    r#"{"title": "orr.Status", "type": "object", "description": "orr::Status.v2 counters as JSON"}"#;
 
 /// Opens and rotates recording files and writes the records.
 pub struct Recorder {

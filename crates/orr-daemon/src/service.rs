@@ -18,7 +18,7 @@ use crate::clock::realtime_ns;
 use crate::config::{Config, TickMode};
 use crate::foxglove::{self, GridGeometry, SceneObject};
 use crate::pipeline::{CueView, Pipeline};
-use crate::ratelimit::RejectLog;
+use crate::ratelimit::{RejectLog, Source};
 use crate::record::Recorder;
 
 /// How often one reason may be logged.
@@ -442,7 +442,7 @@ impl<'p> Service<'p> {
             let recv_ns = realtime_ns();
             let outcome = self.pipeline.on_objects(&list, recv_ns);
             if let Err(r) = &outcome {
-                self.reject_log.warn(r.reason, &r.detail);
+                self.reject_log.warn(r.reason, Source::Objects, &r.detail);
             }
             record(&mut self.recorder, |rec| rec.objects(&list, recv_ns, &outcome));
         });
@@ -451,7 +451,13 @@ impl<'p> Service<'p> {
             let outcome = self.pipeline.on_cue(&cue, recv_ns);
             match &outcome {
                 Ok(()) => self.ticker.cue_accepted(),
-                Err(r) => self.reject_log.warn(r.reason, &r.detail),
+                Err(r) => {
+                    self.reject_log.warn(
+                        r.reason,
+                        Source::Cue { person_id: cue.person_id, modality: cue.modality },
+                        &r.detail,
+                    );
+                }
             }
             record(&mut self.recorder, |rec| rec.cue(&cue, recv_ns, &outcome));
         });

@@ -108,7 +108,7 @@ pub const MAX_OBJECTS: usize = 64;
 /// Size in bytes of [`Object::label`] (UTF-8, NUL-padded, not necessarily NUL-terminated).
 pub const LABEL_LEN: usize = 32;
 /// Length of [`Status::rejected_by_reason`]: one counter per [`RejectReason`].
-pub const REJECT_REASON_COUNT: usize = 16;
+pub const REJECT_REASON_COUNT: usize = 17;
 
 /// The lowercase name of a [`Referent::state`] value (`"idle"`, `"tracking"`, `"recognized"`),
 /// or `None` for a value this version does not define.
@@ -668,6 +668,9 @@ pub enum RejectReason {
     InvalidConfidence = 14,
     /// Any other reason (see the daemon's log).
     Other = 15,
+    /// The stamp is older than the daemon's clock by more than the cue timeout (usually a publisher that
+    /// stamps with a monotonic clock instead of `CLOCK_REALTIME`).
+    StampStale = 16,
 }
 
 impl RejectReason {
@@ -689,6 +692,7 @@ impl RejectReason {
         Self::InvalidVariance,
         Self::InvalidConfidence,
         Self::Other,
+        Self::StampStale,
     ];
 
     /// The snake_case name used in logs, the status JSON and the Python mirror.
@@ -711,6 +715,7 @@ impl RejectReason {
             Self::InvalidVariance => "invalid_variance",
             Self::InvalidConfidence => "invalid_confidence",
             Self::Other => "other",
+            Self::StampStale => "stamp_stale",
         }
     }
 
@@ -740,10 +745,10 @@ impl fmt::Display for RejectReason {
 }
 
 /// The daemon's counters, published on `<prefix>/status` (history 1) about once a second. All
-/// counters count since the daemon started. 216 bytes, alignment 8.
+/// counters count since the daemon started. 224 bytes, alignment 8.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, ZeroCopySend)]
-#[type_name("orr::Status.v1")]
+#[type_name("orr::Status.v2")]
 pub struct Status {
     /// Time of publication: ns since the Unix epoch, `CLOCK_REALTIME`, the daemon's clock.
     pub stamp_ns: i64,
@@ -773,7 +778,7 @@ pub struct Status {
 
 impl Status {
     /// The iceoryx2 type name.
-    pub const TYPE_NAME: &'static str = "orr::Status.v1";
+    pub const TYPE_NAME: &'static str = "orr::Status.v2";
 
     /// Number of messages rejected for `reason`.
     #[must_use]
@@ -1168,7 +1173,7 @@ static LAYOUT: [TypeLayout; 6] = [
             field!(Status, accepted_cues: u64, "u64"),
             field!(Status, accepted_objects: u64, "u64"),
             field!(Status, rejected_total: u64, "u64"),
-            field!(Status, rejected_by_reason: [u64; REJECT_REASON_COUNT], "u64[16]"),
+            field!(Status, rejected_by_reason: [u64; REJECT_REASON_COUNT], "u64[17]"),
             field!(Status, referents_published: u64, "u64"),
             field!(Status, fields_published: u64, "u64"),
             field!(Status, ticks: u64, "u64"),
@@ -1183,7 +1188,7 @@ const _: () = assert!(size_of::<Object>() == 64);
 const _: () = assert!(size_of::<ObjectList>() == 4112);
 const _: () = assert!(size_of::<Referent>() == 72);
 const _: () = assert!(size_of::<FieldInfo>() == 48);
-const _: () = assert!(size_of::<Status>() == 216);
+const _: () = assert!(size_of::<Status>() == 224);
 
 /// The layout of every wire type: [`Cue`], [`Object`], [`ObjectList`], [`Referent`],
 /// [`FieldInfo`], [`Status`].
@@ -1320,7 +1325,7 @@ mod tests {
             assert!(version.parse::<u32>().is_ok_and(|v| v >= 1), "{constant}");
         }
         for t in layout() {
-            assert_eq!(t.type_name, format!("orr::{}.v1", t.name));
+            assert!(t.type_name.starts_with(&format!("orr::{}.v", t.name)), "{}", t.type_name);
         }
     }
 
@@ -1508,7 +1513,7 @@ mod tests {
             assert_eq!(RejectReason::from_u8(i as u8), Some(*r));
             assert_eq!(RejectReason::from_name(r.name()), Some(*r));
         }
-        assert_eq!(RejectReason::from_u8(16), None);
+        assert_eq!(RejectReason::from_u8(REJECT_REASON_COUNT as u8), None);
         assert_eq!(RejectReason::from_name("nope"), None);
         let mut s = Status::default();
         s.record_rejection(RejectReason::RayAway);

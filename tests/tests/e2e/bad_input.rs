@@ -6,7 +6,7 @@
 
 use orr_daemon::config::Config;
 use orr_daemon::pipeline::{Pipeline, bytes_of};
-use orr_msgs::{Cue, MODALITY_GAZE, MODALITY_POINTING, Object, ObjectList, RejectReason, STATE_IDLE, STATE_RECOGNIZED};
+use orr_msgs::{Cue, MODALITY_GAZE, MODALITY_POINTING, Object, ObjectList, RejectReason, STATE_RECOGNIZED};
 use orr_tests::{Daemon, Peer, TIMEOUT, now_ns, run_cli, unique_prefix};
 
 use crate::{three_objects, tmp_dir};
@@ -219,26 +219,42 @@ fn object_lists_over_capacity_with_duplicates_or_bad_radius_are_rejected_whole()
 }
 
 #[test]
-fn stamps_in_the_future_or_going_backwards_are_rejected() {
+fn stamps_in_the_future_stale_or_going_backwards_are_rejected() {
     // More than daemon.stamp_tolerance_secs (1 s) ahead of the daemon's clock.
     assert_rejected_without_effect(RejectReason::StampInFuture, |t| {
         vec![Input::Cue(cue(t + 1_000_000_001)), Input::Cue(cue(i64::MAX)), objs(three_objects(t + 3_600_000_000_000))]
     });
-    // Older than the last accepted message of the same source: a cue of the same person and modality, or the
-    // object list in force.
-    assert_rejected_without_effect(RejectReason::StampBackwards, |t| {
-        vec![Input::Cue(Cue::point(t - 1, 0, MODALITY_POINTING, 1.5, 0.5)), objs(three_objects(T0 - 1))]
+    // More than recognizer.cue_timeout_secs (1 s) behind the daemon's clock: such a cue could never stimulate.
+    // The usual cause is a publisher that stamps with a monotonic clock (time since boot, here 3 h).
+    let since_boot_ns = 3 * 3_600_000_000_000;
+    assert_rejected_without_effect(RejectReason::StampStale, |t| {
+        vec![
+            Input::Cue(cue(t - 1_000_000_001)),
+            Input::Cue(cue(since_boot_ns)),
+            Input::Cue(cue(i64::MIN)),
+            objs(three_objects(t - 1_000_000_001)),
+            objs(three_objects(since_boot_ns)),
+        ]
     });
-    // Within the tolerance a stamp ahead of the clock is fine; an old stamp of another source too, but a cue
-    // older than cue_timeout_secs never stimulates: its person shows as idle.
+    // Older than the last accepted message of the same source (and not stale): a cue of the same person and
+    // modality, or the object list in force (stamped T0: that is within the timeout for the first 10 ticks).
+    assert_rejected_without_effect(RejectReason::StampBackwards, |t| {
+        let mut bad = vec![Input::Cue(Cue::point(t - 1, 0, MODALITY_POINTING, 1.5, 0.5))];
+        if t - T0 < 1_000_000_000 {
+            bad.push(objs(three_objects(T0 - 1)));
+        }
+        bad
+    });
+    // Within the tolerance a stamp ahead of the clock is fine, and one up to the timeout behind it; such a cue
+    // of a new person stimulates its field.
     let mut p = pipeline();
-    p.on_objects(&three_objects(T0), T0).expect("objects");
+    p.on_objects(&three_objects(T0 - 1_000_000_000), T0).expect("objects at the timeout");
     assert_eq!(p.on_cue(&cue(T0 + 900_000_000), T0), Ok(()));
-    assert_eq!(p.on_cue(&Cue::point(T0 - 5_000_000_000, 2, 0, 1.0, 0.5), T0), Ok(()));
-    assert_eq!(p.on_cue(&Cue::point(i64::MIN, 3, 0, 1.0, 0.5), T0), Ok(()));
-    let (_, refs) = p.tick(T0);
-    let states: Vec<(u32, u8)> = refs.iter().map(|r| (r.person_id, r.state)).collect();
-    assert!(states.contains(&(2, STATE_IDLE)) && states.contains(&(3, STATE_IDLE)), "{states:?}");
+    assert_eq!(p.on_cue(&Cue::point(T0 - 1_000_000_000, 2, MODALITY_POINTING, 1.0, 0.5), T0), Ok(()));
+    p.tick(T0);
+    let rest_u = Config::default().recognizer.field.h as f32;
+    let field = p.recognizer().field(2).expect("person 2 is tracked");
+    assert!(field.u().iter().any(|&u| u > rest_u), "a cue as old as the timeout stimulates");
     // The daemon's own clock stepping back: the tick time is held at the last one.
     let (held, _) = p.tick(T0 - 10 * TICK);
     assert_eq!(held, T0);
@@ -295,6 +311,9 @@ fn bad_input_through_the_service_is_counted_logged_at_a_bounded_rate_and_does_no
         let mut unknown = Cue::point(now, 1, MODALITY_GAZE, 1.0, 0.5);
         unknown.kind = 9;
         peer.send_cue(unknown);
+        // Two sources with a monotonic clock (3 h since boot): two warnings, each naming the clocks.
+        peer.send_cue(Cue::point(3 * 3_600_000_000_000, 2, MODALITY_GAZE, 1.0, 0.5));
+        peer.send_cue(Cue::point(3 * 3_600_000_000_000, 3, MODALITY_POINTING, 1.0, 0.5));
         std::thread::sleep(std::time::Duration::from_millis(5));
     }
     kinds.extend([
@@ -303,9 +322,10 @@ fn bad_input_through_the_service_is_counted_logged_at_a_bounded_rate_and_does_no
         (RejectReason::OffTable, repeat),
         (RejectReason::StampInFuture, repeat),
         (RejectReason::UnknownKind, repeat),
+        (RejectReason::StampStale, 2 * repeat),
     ]);
     // Object lists: duplicates and one going backwards (each waits for the daemon: the buffer holds 4 lists).
-    for list in [duplicate, three_objects(t - 1_000_000_000)] {
+    for list in [duplicate, three_objects(t - 1_000)] {
         peer.send_objects(list);
         std::thread::sleep(std::time::Duration::from_millis(150));
     }
@@ -331,7 +351,10 @@ fn bad_input_through_the_service_is_counted_logged_at_a_bounded_rate_and_does_no
     let log = daemon.log_text();
     for (reason, _) in &kinds {
         let lines = log.lines().filter(|l| l.contains("rejected input") && l.contains(reason.name())).count();
-        assert_eq!(lines, 1, "{reason} is logged once within the rate limit's 5 s:\n{log}");
+        let sources = if *reason == RejectReason::StampStale { 2 } else { 1 };
+        assert_eq!(lines, sources, "{reason} is logged once per source within the rate limit's 5 s:\n{log}");
     }
+    let hints = log.lines().filter(|l| l.contains("CLOCK_REALTIME") && l.contains("time.monotonic_ns()")).count();
+    assert_eq!(hints, 2, "the stale-stamp warning names the clocks:\n{log}");
     assert!(!log.contains("panicked"), "{log}");
 }

@@ -100,7 +100,7 @@ MAX_OBJECTS: int = 64
 """Capacity of ``ObjectList.objects``."""
 LABEL_LEN: int = 32
 """Bytes in ``Object.label`` (UTF-8, NUL-padded)."""
-REJECT_REASON_COUNT: int = 16
+REJECT_REASON_COUNT: int = 17
 """Length of ``Status.rejected_by_reason``."""
 
 _STATE_NAMES = {STATE_IDLE: "idle", STATE_TRACKING: "tracking", STATE_RECOGNIZED: "recognized"}
@@ -146,6 +146,8 @@ class RejectReason(enum.IntEnum):
     """The confidence flag is set but the confidence is outside 0..1."""
     OTHER = 15
     """Any other reason (see the daemon's log)."""
+    STAMP_STALE = 16
+    """The stamp is older than the daemon's clock by more than the cue timeout (a monotonic clock?)."""
 
     @property
     def reason_name(self) -> str:
@@ -172,6 +174,7 @@ REJECT_STAMP_BACKWARDS = RejectReason.STAMP_BACKWARDS
 REJECT_INVALID_VARIANCE = RejectReason.INVALID_VARIANCE
 REJECT_INVALID_CONFIDENCE = RejectReason.INVALID_CONFIDENCE
 REJECT_OTHER = RejectReason.OTHER
+REJECT_STAMP_STALE = RejectReason.STAMP_STALE
 __all__ += [f"REJECT_{r.name}" for r in RejectReason]
 
 Vec3 = Sequence[float]
@@ -656,7 +659,7 @@ class FieldInfo(ctypes.Structure):
 
 
 class Status(ctypes.Structure):
-    """The daemon's counters since its start (216 bytes), published on ``<prefix>/status``."""
+    """The daemon's counters since its start (224 bytes), published on ``<prefix>/status``."""
 
     _fields_ = [
         ("stamp_ns", ctypes.c_int64),
@@ -688,7 +691,7 @@ class Status(ctypes.Structure):
     @staticmethod
     def type_name() -> str:
         """The iceoryx2 type name."""
-        return "orr::Status.v1"
+        return "orr::Status.v2"
 
     def rejected(self, reason: Union[str, int]) -> int:
         """Messages rejected for ``reason``: a name like ``"non_finite"`` or a RejectReason.
