@@ -20,7 +20,7 @@ pub enum ConfigError {
     /// A value breaks its rule.
     #[error("{key}: {reason}")]
     Invalid {
-        /// Dotted key, e.g. `daemon.rate_hz`.
+        /// Dotted key, e.g. `daemon.field_rate_hz`.
         key: String,
         /// What is wrong, with the value given.
         reason: String,
@@ -53,16 +53,19 @@ pub const MAX_FIELD_CELLS: usize = 1 << 18;
 /// per activation array, so that the fields of all persons fit in a bounded amount of memory.
 pub const MAX_TOTAL_CELLS: usize = 1 << 21;
 
+/// The most ticks per second the daemon runs (`1 / recognizer.dt_secs`).
+pub const MAX_RATE_HZ: f64 = 1000.0;
+
 /// When the daemon runs the recogniser (`daemon.tick_mode`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum TickMode {
-    /// On a fixed interval of `1 / rate_hz` (the paper's 10 Hz); every tick advances the fields by
-    /// `recognizer.dt_secs`. A cue waits for the next tick.
+    /// Every `recognizer.dt_secs` (the paper's 0.1 s, 10 Hz); every tick advances the fields by `dt_secs`. A
+    /// cue waits for the next tick.
     #[default]
     Fixed,
     /// As soon as cues arrive (after draining every input), at most once per `event_min_interval_secs`, and
-    /// after `1 / rate_hz` without a tick; each tick advances the fields by the time since the previous tick,
+    /// after `recognizer.dt_secs` without a tick; each tick advances the fields by the time since the previous tick,
     /// at most `recognizer.dt_secs`.
     Event,
 }
@@ -78,15 +81,17 @@ impl TickMode {
 }
 
 /// The `[daemon]` table. `Default` is the shipped preset.
+///
+/// The tick rate is not a key of its own: it is `1 / recognizer.dt_secs` ([`Config::rate_hz`]), since every
+/// tick advances the fields by `dt_secs`. An old config's `rate_hz` is still read if it equals that, and
+/// refused naming `daemon.rate_hz` otherwise.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct DaemonConfig {
     /// Prefix of the service names (`<prefix>/cues`, ...).
     pub service_prefix: String,
-    /// Recogniser ticks per second; must equal `1 / recognizer.dt_secs` (the field advances `dt_secs` per tick).
-    /// In event mode the least tick rate: a tick at the latest one period after the previous one.
-    pub rate_hz: f64,
-    /// When to tick: `"fixed"` (every `1 / rate_hz`) or `"event"` (on cues, and every `1 / rate_hz` without).
+    /// When to tick: `"fixed"` (every `recognizer.dt_secs`) or `"event"` (on cues, and every `dt_secs`
+    /// without).
     pub tick_mode: TickMode,
     /// In event mode, the least time between two ticks, seconds (bounds the tick rate under a flood of cues).
     pub event_min_interval_secs: f64,
@@ -115,7 +120,6 @@ impl Default for DaemonConfig {
     fn default() -> Self {
         Self {
             service_prefix: orr_msgs::DEFAULT_PREFIX.to_owned(),
-            rate_hz: 10.0,
             tick_mode: TickMode::Fixed,
             event_min_interval_secs: 0.001,
             field_rate_hz: 2.0,
@@ -141,39 +145,42 @@ impl DaemonConfig {
         if let Err(e) = orr_msgs::Services::new(&self.service_prefix) {
             return bad("service_prefix", e.to_string());
         }
-        if !(self.rate_hz.is_finite() && self.rate_hz > 0.0 && self.rate_hz <= 1000.0) {
-            return bad("rate_hz", format!("must be in (0, 1000] Hz, got {}", self.rate_hz));
-        }
-        let expected = 1.0 / recognizer.dt_secs;
-        if (self.rate_hz - expected).abs() > 1e-6 * expected {
-            return bad(
-                "rate_hz",
-                format!(
-                    "must equal 1 / recognizer.dt_secs = {expected} Hz (the field advances dt_secs per tick), got {}",
-                    self.rate_hz
+        let period = recognizer.dt_secs;
+        let rate_hz = 1.0 / period;
+        if !(rate_hz.is_finite() && rate_hz > 0.0 && rate_hz <= MAX_RATE_HZ) {
+            return Err(ConfigError::Invalid {
+                key: "recognizer.dt_secs".into(),
+                reason: format!(
+                    "the daemon ticks every dt_secs, at most {MAX_RATE_HZ} times a second: must be >= {} s, got {period}",
+                    1.0 / MAX_RATE_HZ
                 ),
-            );
+            });
         }
-        let period = 1.0 / self.rate_hz;
         if !(self.event_min_interval_secs.is_finite()
             && self.event_min_interval_secs >= 0.0
             && self.event_min_interval_secs <= period)
         {
             return bad(
                 "event_min_interval_secs",
-                format!("must be in [0, 1 / rate_hz = {period}] s, got {}", self.event_min_interval_secs),
+                format!("must be in [0, recognizer.dt_secs = {period}] s, got {}", self.event_min_interval_secs),
             );
         }
-        if !(self.field_rate_hz.is_finite() && self.field_rate_hz >= 0.0 && self.field_rate_hz <= self.rate_hz) {
+        if !(self.field_rate_hz.is_finite() && self.field_rate_hz >= 0.0 && self.field_rate_hz <= rate_hz) {
             return bad(
                 "field_rate_hz",
-                format!("must be in [0, rate_hz = {}] Hz, got {}", self.rate_hz, self.field_rate_hz),
+                format!(
+                    "must be in [0, 1 / recognizer.dt_secs = {rate_hz}] Hz (the tick rate), got {}",
+                    self.field_rate_hz
+                ),
             );
         }
-        if !(self.status_rate_hz.is_finite() && self.status_rate_hz > 0.0 && self.status_rate_hz <= self.rate_hz) {
+        if !(self.status_rate_hz.is_finite() && self.status_rate_hz > 0.0 && self.status_rate_hz <= rate_hz) {
             return bad(
                 "status_rate_hz",
-                format!("must be in (0, rate_hz = {}] Hz, got {}", self.rate_hz, self.status_rate_hz),
+                format!(
+                    "must be in (0, 1 / recognizer.dt_secs = {rate_hz}] Hz (the tick rate), got {}",
+                    self.status_rate_hz
+                ),
             );
         }
         for (key, v) in [("summary_secs", self.summary_secs), ("record_flush_secs", self.record_flush_secs)] {
@@ -229,10 +236,25 @@ impl DaemonConfig {
         }
         Ok(())
     }
+}
 
-    /// The tick period.
-    pub fn tick_period(&self) -> Duration {
-        Duration::from_secs_f64(1.0 / self.rate_hz)
+/// Reads the key `daemon.rate_hz` of configs written before the tick rate was derived from
+/// `recognizer.dt_secs`: it is removed from the table, and must equal `1 / dt_secs`.
+fn take_legacy_rate_hz(daemon: &mut toml::Table, recognizer: &RecognizerConfig) -> Result<(), ConfigError> {
+    let Some(value) = daemon.remove("rate_hz") else {
+        return Ok(());
+    };
+    let derived = 1.0 / recognizer.dt_secs;
+    let given = value.as_float().or_else(|| value.as_integer().map(|i| i as f64));
+    match given {
+        Some(hz) if (hz - derived).abs() <= 1e-6 * derived => Ok(()),
+        _ => Err(ConfigError::Invalid {
+            key: "daemon.rate_hz".into(),
+            reason: format!(
+                "the tick rate is 1 / recognizer.dt_secs = {derived} Hz (the field advances dt_secs per tick): \
+                 remove this key and set recognizer.dt_secs instead, got {value}"
+            ),
+        }),
     }
 }
 
@@ -259,12 +281,7 @@ impl Config {
     /// [`ConfigError`] naming the key and the reason.
     pub fn from_toml_str(text: &str) -> Result<Self, ConfigError> {
         let mut doc: toml::Table = toml::from_str(text).map_err(|e| ConfigError::Parse(e.to_string()))?;
-        let daemon = match doc.remove("daemon") {
-            None => DaemonConfig::default(),
-            Some(value) => {
-                DaemonConfig::deserialize(value).map_err(|e| ConfigError::Parse(format!("in [daemon]: {e}")))?
-            }
-        };
+        let daemon = doc.remove("daemon");
         doc.remove("recognizer");
         if let Some(key) = doc.keys().next() {
             return Err(ConfigError::Parse(format!(
@@ -272,6 +289,16 @@ impl Config {
             )));
         }
         let recognizer = RecognizerConfig::from_toml_str(text)?;
+        let daemon = match daemon {
+            None => DaemonConfig::default(),
+            Some(toml::Value::Table(mut table)) => {
+                take_legacy_rate_hz(&mut table, &recognizer)?;
+                DaemonConfig::deserialize(table).map_err(|e| ConfigError::Parse(format!("in [daemon]: {e}")))?
+            }
+            Some(value) => {
+                DaemonConfig::deserialize(value).map_err(|e| ConfigError::Parse(format!("in [daemon]: {e}")))?
+            }
+        };
         daemon.validate(&recognizer)?;
         Ok(Self { daemon, recognizer })
     }
@@ -295,6 +322,17 @@ impl Config {
         let daemon =
             toml::to_string_pretty(&Doc { daemon: &self.daemon }).unwrap_or_else(|e| format!("# cannot render: {e}\n"));
         format!("{daemon}\n{}", self.recognizer.to_toml_string())
+    }
+
+    /// Recogniser ticks per second: `1 / recognizer.dt_secs`. In event mode the least tick rate: a tick at the
+    /// latest one period after the previous one.
+    pub fn rate_hz(&self) -> f64 {
+        1.0 / self.recognizer.dt_secs
+    }
+
+    /// The tick period, `recognizer.dt_secs`.
+    pub fn tick_period(&self) -> Duration {
+        Duration::from_secs_f64(self.recognizer.dt_secs)
     }
 
     /// Checks both tables.
@@ -332,16 +370,30 @@ mod tests {
         let err = |text: &str| Config::from_toml_str(text).unwrap_err().to_string();
         assert!(err("[daemon]\nrat_hz = 10.0\n").contains("rat_hz"), "{}", err("[daemon]\nrat_hz = 10.0\n"));
         assert!(err("[daemon]\nrate_hz = 20.0\n").contains("daemon.rate_hz"));
+        assert!(err("[daemon]\nrate_hz = \"fast\"\n").contains("daemon.rate_hz"));
         assert!(err("[daemon]\nfield_rate_hz = -1.0\n").contains("daemon.field_rate_hz"));
         assert!(err("[daemon]\nservice_prefix = \"\"\n").contains("daemon.service_prefix"));
         assert!(err("[deamon]\n").contains("deamon"));
         assert!(err("[recognizer.field]\ntau_secs = -1.0\n").contains("recognizer.field.tau_secs"));
-        let e = err("[recognizer]\ndt_secs = 0.05\n");
-        assert!(e.contains("daemon.rate_hz"), "{e}");
-        assert!(Config::from_toml_str("[recognizer]\ndt_secs = 0.05\n[daemon]\nrate_hz = 20.0\n").is_ok());
+        let e = err("[recognizer]\ndt_secs = 0.05\n[daemon]\nrate_hz = 10.0\n");
+        assert!(e.contains("daemon.rate_hz") && e.contains("20 Hz"), "{e}");
+        assert!(err("[recognizer]\ndt_secs = 0.0001\n").contains("recognizer.dt_secs"));
+        assert!(err("[daemon]\nfield_rate_hz = 11.0\n").contains("daemon.field_rate_hz"));
         assert!(err("[daemon]\ntick_mode = \"events\"\n").contains("tick_mode"));
         assert!(err("[daemon]\nevent_min_interval_secs = -0.001\n").contains("daemon.event_min_interval_secs"));
         assert!(err("[daemon]\nevent_min_interval_secs = 0.2\n").contains("daemon.event_min_interval_secs"));
+    }
+
+    #[test]
+    fn the_tick_rate_is_derived_from_dt_and_an_old_equal_rate_hz_is_still_read() {
+        let config = Config::from_toml_str("[recognizer]\ndt_secs = 0.05\n").unwrap();
+        assert_eq!(config.rate_hz(), 20.0);
+        assert_eq!(config.tick_period(), Duration::from_millis(50));
+        let old = Config::from_toml_str("[recognizer]\ndt_secs = 0.05\n[daemon]\nrate_hz = 20.0\n").unwrap();
+        assert_eq!(old, config);
+        assert_eq!(Config::from_toml_str("[daemon]\nrate_hz = 10\n").unwrap(), Config::default());
+        let text = Config::default().to_toml_string();
+        assert!(!text.lines().any(|l| l.starts_with("rate_hz")), "no key of its own:\n{text}");
     }
 
     #[test]

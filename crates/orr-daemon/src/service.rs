@@ -98,7 +98,7 @@ pub fn run(config: &Config) -> anyhow::Result<()> {
 
     tracing::info!(
         prefix = services.prefix(),
-        rate_hz = config.daemon.rate_hz,
+        rate_hz = config.rate_hz(),
         tick_mode = config.daemon.tick_mode.name(),
         field_rate_hz = config.daemon.field_rate_hz,
         record = ?service.recorder.as_ref().and_then(|r| r.path()).map(|p| p.display().to_string()),
@@ -261,7 +261,7 @@ impl Ticker {
     fn new(config: &Config, started: Instant) -> Self {
         Self {
             event_mode: config.daemon.tick_mode == TickMode::Event,
-            period: config.daemon.tick_period(),
+            period: config.tick_period(),
             min_interval: Duration::from_secs_f64(config.daemon.event_min_interval_secs),
             started,
             last_tick: None,
@@ -316,7 +316,7 @@ impl FieldSchedule {
         let d = &config.daemon;
         match (d.field_rate_hz > 0.0, d.tick_mode) {
             (false, _) => Self::Off,
-            (true, TickMode::Fixed) => Self::EveryKthTick(((d.rate_hz / d.field_rate_hz).round() as u64).max(1)),
+            (true, TickMode::Fixed) => Self::EveryKthTick(((config.rate_hz() / d.field_rate_hz).round() as u64).max(1)),
             (true, TickMode::Event) => {
                 Self::ByTickTime { period_ns: (1e9 / d.field_rate_hz) as i64, next_ns: i64::MIN }
             }

@@ -25,7 +25,7 @@ fn config_check_on_a_bad_file_exits_2_naming_the_key() {
         ("unknown-key", "[daemon]\nrate_hertz = 10.0\n", "rate_hertz"),
         ("bad-value", "[daemon]\nfield_rate_hz = -2.0\n", "daemon.field_rate_hz"),
         ("bad-recognizer", "[recognizer.field]\ntau_secs = 0.0\n", "recognizer.field.tau_secs"),
-        ("rate-vs-dt", "[recognizer]\ndt_secs = 0.05\n", "daemon.rate_hz"),
+        ("rate-vs-dt", "[recognizer]\ndt_secs = 0.05\n[daemon]\nrate_hz = 10.0\n", "daemon.rate_hz"),
     ];
     for (name, text, key) in cases {
         let path = dir.join(format!("{name}-{}.toml", std::process::id()));
