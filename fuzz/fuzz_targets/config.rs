@@ -1,4 +1,4 @@
-//! cargo-fuzz target `config`: the body is `orr_daemon::fuzzing::config` (see there what it checks).
+//! cargo-fuzz target `config`: the body is `orr_tests::fuzzing::config` (see there what it checks).
 #![no_main]
 
-libfuzzer_sys::fuzz_target!(|data: &[u8]| orr_daemon::fuzzing::config(data));
+libfuzzer_sys::fuzz_target!(|data: &[u8]| orr_tests::fuzzing::config(data));

@@ -1,4 +1,4 @@
-//! cargo-fuzz target `ingest`: the body is `orr_daemon::fuzzing::ingest` (see there what it checks).
+//! cargo-fuzz target `ingest`: the body is `orr_tests::fuzzing::ingest` (see there what it checks).
 #![no_main]
 
-libfuzzer_sys::fuzz_target!(|data: &[u8]| orr_daemon::fuzzing::ingest(data));
+libfuzzer_sys::fuzz_target!(|data: &[u8]| orr_tests::fuzzing::ingest(data));

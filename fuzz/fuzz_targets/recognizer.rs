@@ -1,4 +1,4 @@
-//! cargo-fuzz target `recognizer`: the body is `orr_daemon::fuzzing::recognizer` (see there what it checks).
+//! cargo-fuzz target `recognizer`: the body is `orr_tests::fuzzing::recognizer` (see there what it checks).
 #![no_main]
 
-libfuzzer_sys::fuzz_target!(|data: &[u8]| orr_daemon::fuzzing::recognizer(data));
+libfuzzer_sys::fuzz_target!(|data: &[u8]| orr_tests::fuzzing::recognizer(data));

@@ -1,8 +1,11 @@
 //! Helpers for the end-to-end tests: start the real `orr-daemon` binary on a unique service prefix, talk to
-//! it through real iceoryx2 ports, stop it with SIGTERM.
+//! it through real iceoryx2 ports, stop it with SIGTERM; and [`fuzzing`], the bodies of the fuzz targets.
 //!
-//! The binary is `target/<profile>/orr-daemon` next to the test executable's `deps/` folder (build it with
-//! `cargo build --bins` first), or `$ORR_DAEMON_BIN`.
+//! The binary is `orr-daemon-e2e`, the daemon's own `main.rs` built by cargo as a binary of this package
+//! (`src/bin/orr-daemon-e2e.rs`), so `cargo test -p orr-tests` always runs the daemon of the current source;
+//! `$ORR_DAEMON_BIN` runs another one (an installed binary) instead.
+
+pub mod fuzzing;
 
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, ExitStatus, Output, Stdio};
@@ -27,19 +30,20 @@ pub fn workspace_root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..")
 }
 
-/// The daemon binary: `$ORR_DAEMON_BIN`, else `orr-daemon` in the profile folder of the running test.
+/// The daemon binary: `$ORR_DAEMON_BIN`, else `orr-daemon-e2e` in the profile folder of the running test,
+/// which cargo built from the current source together with the test.
 ///
 /// # Panics
-/// If it does not exist (with a hint to run `cargo build --bins`).
+/// If it does not exist (a test executable run outside `cargo test`).
 pub fn daemon_bin() -> PathBuf {
     if let Some(bin) = std::env::var_os("ORR_DAEMON_BIN") {
         return PathBuf::from(bin);
     }
     let exe = std::env::current_exe().expect("the test executable's path");
-    // target/<profile>/deps/e2e-<hash> -> target/<profile>/orr-daemon
+    // target/<profile>/deps/e2e-<hash> -> target/<profile>/orr-daemon-e2e
     let profile_dir = exe.parent().and_then(Path::parent).expect("target/<profile>");
-    let bin = profile_dir.join("orr-daemon");
-    assert!(bin.exists(), "{} is missing: run `cargo build --bins` before `cargo test`", bin.display());
+    let bin = profile_dir.join(format!("orr-daemon-e2e{}", std::env::consts::EXE_SUFFIX));
+    assert!(bin.exists(), "{} is missing: run the tests with `cargo test -p orr-tests`", bin.display());
     bin
 }
 
@@ -322,6 +326,24 @@ pub fn python_with_iceoryx2() -> Result<PathBuf, String> {
             Err(format!("{} has no iceoryx2 module: {}", python.display(), String::from_utf8_lossy(&o.stderr).trim()))
         }
         Err(e) => Err(format!("cannot run {}: {e}", python.display())),
+    }
+}
+
+/// The Python interpreter of [`python_with_iceoryx2`], or `None` after printing why the test is skipped.
+///
+/// # Panics
+/// Instead of skipping when `ORR_REQUIRE_PYTHON=1` (the test command sets it, so that CI cannot pass without
+/// running the Python tests).
+pub fn python_or_skip() -> Option<PathBuf> {
+    match python_with_iceoryx2() {
+        Ok(python) => Some(python),
+        Err(reason) if std::env::var_os("ORR_REQUIRE_PYTHON").is_some_and(|v| v == "1") => {
+            panic!("ORR_REQUIRE_PYTHON=1 but {reason} (scripts/py-setup.sh makes the venv)")
+        }
+        Err(reason) => {
+            println!("skipped: {reason}");
+            None
+        }
     }
 }
 

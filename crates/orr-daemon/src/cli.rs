@@ -9,7 +9,7 @@ use clap::{Parser, Subcommand};
 /// Exit codes: 0 ok, 1 runtime failure (or a replay mismatch), 2 usage or config error.
 /// Logging: RUST_LOG (tracing EnvFilter syntax), default `info`.
 #[derive(Debug, Parser)]
-#[command(name = "orr-daemon", version, about, long_about)]
+#[command(name = "orr-daemon", bin_name = "orr-daemon", version, about, long_about)]
 pub struct Cli {
     /// What to do.
     #[command(subcommand)]

@@ -35,8 +35,6 @@ pub mod commands;
 pub mod config;
 pub mod demo;
 pub mod foxglove;
-#[doc(hidden)]
-pub mod fuzzing;
 pub mod pipeline;
 pub mod ratelimit;
 pub mod record;

@@ -1,4 +1,7 @@
 //! The `orr-daemon` binary: parses the command line, sets up logging, dispatches.
+//!
+//! The end-to-end tests build this same file into their copy of the binary (tests/src/bin/orr-daemon-e2e.rs),
+//! hence `pub fn main`.
 
 use std::io::IsTerminal as _;
 use std::process::ExitCode;
@@ -7,7 +10,8 @@ use clap::Parser as _;
 use orr_daemon::cli::Cli;
 use tracing_subscriber::EnvFilter;
 
-fn main() -> ExitCode {
+/// The entry point.
+pub fn main() -> ExitCode {
     let cli = Cli::parse();
     tracing_subscriber::fmt()
         .with_env_filter(EnvFilter::try_from_default_env().unwrap_or_else(|_| EnvFilter::new("info")))

@@ -1,5 +1,5 @@
 //! The fuzz corpus without the fuzzer: every seed in `fuzz/corpus/<target>/` and every crash the fuzzer ever
-//! found in `fuzz/regressions/<target>/` through the target's body (`orr_daemon::fuzzing`). A body panics
+//! found in `fuzz/regressions/<target>/` through the target's body (`orr_tests::fuzzing`). A body panics
 //! exactly when it finds a bug, so a regression file fails here until its bug is fixed.
 
 use std::path::PathBuf;
@@ -31,15 +31,15 @@ fn run_corpus(target: &str, body: fn(&[u8])) {
 
 #[test]
 fn fuzz_corpus_ingest() {
-    run_corpus("ingest", orr_daemon::fuzzing::ingest);
+    run_corpus("ingest", orr_tests::fuzzing::ingest);
 }
 
 #[test]
 fn fuzz_corpus_config() {
-    run_corpus("config", orr_daemon::fuzzing::config);
+    run_corpus("config", orr_tests::fuzzing::config);
 }
 
 #[test]
 fn fuzz_corpus_recognizer() {
-    run_corpus("recognizer", orr_daemon::fuzzing::recognizer);
+    run_corpus("recognizer", orr_tests::fuzzing::recognizer);
 }

@@ -7,7 +7,7 @@
 //!
 //! CI runs the short versions (a few seconds each). The long ones (30 s of load, an hour of simulated
 //! interaction) are ignored by default:
-//! `cargo build --bins && cargo test --release -p orr-tests --test e2e -- --ignored long_ --nocapture`
+//! `cargo test --release -p orr-tests --test e2e -- --ignored long_ --nocapture`
 //! (`ORR_SIM_SECS` shortens the hour).
 
 use std::sync::Arc;

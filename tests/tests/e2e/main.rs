@@ -1,5 +1,6 @@
 //! End-to-end tests of `orr-daemon`: the real binary, real iceoryx2 publishers (Rust and Python), real
-//! recordings. Each test uses its own service prefix. Build the binary first: `cargo build --bins`.
+//! recordings. Each test uses its own service prefix. The daemon is `orr-daemon-e2e`, its `main.rs` built by
+//! cargo with these tests (`orr_tests::daemon_bin`).
 
 mod bad_input;
 mod cli;

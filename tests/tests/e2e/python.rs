@@ -1,9 +1,10 @@
 //! Through the official `iceoryx2` Python wheel: a Python publisher into the real daemon, and the layout
-//! the CLI prints against the ctypes mirror. Skipped, with the reason printed, without the interpreter.
+//! the CLI prints against the ctypes mirror. Skipped, with the reason printed, without the interpreter or the
+//! wheel, unless `ORR_REQUIRE_PYTHON=1` (set by scripts/test.sh): then they fail.
 
 use std::process::Command;
 
-use orr_tests::{Daemon, Peer, first_mismatch, python_with_iceoryx2, run_cli, unique_prefix, workspace_root};
+use orr_tests::{Daemon, Peer, first_mismatch, python_or_skip, run_cli, unique_prefix, workspace_root};
 use serde_json::Value;
 
 use crate::tmp_dir;
@@ -14,12 +15,8 @@ fn msgs_py() -> std::path::PathBuf {
 
 #[test]
 fn a_python_publisher_gets_its_object_recognised() {
-    let python = match python_with_iceoryx2() {
-        Ok(p) => p,
-        Err(reason) => {
-            println!("skipped: {reason}");
-            return;
-        }
+    let Some(python) = python_or_skip() else {
+        return;
     };
     let prefix = unique_prefix("python");
     let peer = Peer::new(&prefix);
@@ -44,12 +41,8 @@ fn a_python_publisher_gets_its_object_recognised() {
 
 #[test]
 fn msgs_layout_equals_the_python_mirror() {
-    let python = match python_with_iceoryx2() {
-        Ok(p) => p,
-        Err(reason) => {
-            println!("skipped: {reason}");
-            return;
-        }
+    let Some(python) = python_or_skip() else {
+        return;
     };
     let out = Command::new(&python)
         .arg(workspace_root().join("tests/python/describe_msgs.py"))

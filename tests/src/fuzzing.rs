@@ -17,8 +17,8 @@ use arbitrary::{Arbitrary, Unstructured};
 use orr_core::{Cue as CoreCue, Object as CoreObject, Ray, Recognizer, RecognizerConfig, State};
 use orr_msgs::{Cue, ObjectList, RejectReason, Status};
 
-use crate::config::Config;
-use crate::pipeline::{Pipeline, WireBytes, from_bytes};
+use orr_daemon::config::Config;
+use orr_daemon::pipeline::{Pipeline, WireBytes, from_bytes};
 
 /// The daemon's clock at the start of an [`ingest`] run (an arbitrary fixed moment, 2023-11-14).
 pub const T0_NS: i64 = 1_700_000_000_000_000_000;
