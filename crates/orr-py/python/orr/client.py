@@ -73,6 +73,7 @@ def _import_iceoryx2() -> Any:
         import iceoryx2
     except ImportError as e:  # pragma: no cover - depends on the environment
         raise ImportError(f"orr.Client needs the official iceoryx2 wheel: {_INSTALL_HINT}") from e
+    iceoryx2.set_log_level_from_env_or(iceoryx2.LogLevel.Error)  # as the daemon: no config-file warning
     return iceoryx2
 
 
