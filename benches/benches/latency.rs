@@ -40,10 +40,7 @@ use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant, SystemTime, UNIX_EPOCH};
 
 use iceoryx2::prelude::*;
-use orr_msgs::{
-    CUES_SETTINGS, Cue, INPUT_EVENT_SETTINGS, MODALITY_POINTING, OBJECTS_SETTINGS, Object, ObjectList,
-    REFERENTS_SETTINGS, Referent, STATUS_SETTINGS, Services, Status,
-};
+use orr_msgs::{Cue, MODALITY_POINTING, Object, ObjectList, OpenServices, Services};
 
 const TIMEOUT: Duration = Duration::from_secs(20);
 
@@ -182,20 +179,7 @@ fn run_mode(
 
     let services = Services::new(&prefix)?;
     let node = NodeBuilder::new().create::<ipc::Service>()?;
-    let cues_name = ServiceName::new(services.cues())?;
-    let objects_name = ServiceName::new(services.objects())?;
-    let cues = CUES_SETTINGS.apply(node.service_builder(&cues_name).publish_subscribe::<Cue>()).open_or_create()?;
-    let cues_event = INPUT_EVENT_SETTINGS.apply(node.service_builder(&cues_name).event()).open_or_create()?;
-    let objects = OBJECTS_SETTINGS
-        .apply(node.service_builder(&objects_name).publish_subscribe::<ObjectList>())
-        .open_or_create()?;
-    let objects_event = INPUT_EVENT_SETTINGS.apply(node.service_builder(&objects_name).event()).open_or_create()?;
-    let referents = REFERENTS_SETTINGS
-        .apply(node.service_builder(&ServiceName::new(services.referents())?).publish_subscribe::<Referent>())
-        .open_or_create()?;
-    let status = STATUS_SETTINGS
-        .apply(node.service_builder(&ServiceName::new(services.status())?).publish_subscribe::<Status>())
-        .open_or_create()?;
+    let OpenServices { cues, cues_event, objects, objects_event, referents, status, .. } = services.open(&node)?;
     let cue_pub = cues.publisher_builder().create()?;
     let cue_notifier = cues_event.notifier_builder().create()?;
     let object_pub = objects.publisher_builder().create()?;

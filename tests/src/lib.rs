@@ -16,10 +16,7 @@ use iceoryx2::port::notifier::Notifier;
 use iceoryx2::port::publisher::Publisher;
 use iceoryx2::port::subscriber::Subscriber;
 use iceoryx2::prelude::*;
-use orr_msgs::{
-    CUES_SETTINGS, Cue, INPUT_EVENT_SETTINGS, OBJECTS_SETTINGS, ObjectList, REFERENTS_SETTINGS, Referent,
-    STATUS_SETTINGS, Services, Status,
-};
+use orr_msgs::{Cue, ObjectList, OpenServices, Referent, Services, Status};
 use serde_json::Value;
 
 /// Generous timeout for anything the tests wait for.
@@ -186,31 +183,8 @@ impl Peer {
         iceoryx2::prelude::set_log_level_from_env_or(iceoryx2::prelude::LogLevel::Error);
         let services = Services::new(prefix).expect("prefix");
         let node = builder.create::<ipc::Service>().expect("node");
-        let name = |s: &str| ServiceName::new(s).expect("service name");
-        let cues_name = name(services.cues());
-        let objects_name = name(services.objects());
-        let cues = CUES_SETTINGS
-            .apply(node.service_builder(&cues_name).publish_subscribe::<Cue>())
-            .open_or_create()
-            .expect("cues");
-        let cues_event =
-            INPUT_EVENT_SETTINGS.apply(node.service_builder(&cues_name).event()).open_or_create().expect("cues event");
-        let objects = OBJECTS_SETTINGS
-            .apply(node.service_builder(&objects_name).publish_subscribe::<ObjectList>())
-            .open_or_create()
-            .expect("objects");
-        let objects_event = INPUT_EVENT_SETTINGS
-            .apply(node.service_builder(&objects_name).event())
-            .open_or_create()
-            .expect("objects event");
-        let referents = REFERENTS_SETTINGS
-            .apply(node.service_builder(&name(services.referents())).publish_subscribe::<Referent>())
-            .open_or_create()
-            .expect("referents");
-        let status = STATUS_SETTINGS
-            .apply(node.service_builder(&name(services.status())).publish_subscribe::<Status>())
-            .open_or_create()
-            .expect("status");
+        let OpenServices { cues, cues_event, objects, objects_event, referents, status, .. } =
+            services.open(&node).expect("the services");
         Self {
             objects: objects.publisher_builder().create().expect("object publisher"),
             objects_notifier: objects_event.notifier_builder().create().expect("object notifier"),

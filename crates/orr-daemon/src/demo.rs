@@ -9,8 +9,8 @@ use std::time::{Duration, Instant};
 use anyhow::{Context as _, bail};
 use iceoryx2::prelude::*;
 use orr_msgs::{
-    CUES_SETTINGS, Cue, INPUT_EVENT_SETTINGS, MODALITY_GAZE, MODALITY_POINTING, OBJECTS_SETTINGS, Object, ObjectList,
-    REFERENTS_SETTINGS, Referent, RejectReason, STATE_RECOGNIZED, STATUS_SETTINGS, Services, Status,
+    Cue, MODALITY_GAZE, MODALITY_POINTING, Object, ObjectList, OpenServices, Referent, RejectReason, STATE_RECOGNIZED,
+    Services, Status,
 };
 use orr_sim::{Person, PersonParams, Scene, SimCue, SimModality, Sparsity};
 
@@ -89,21 +89,7 @@ pub fn run(options: &DemoOptions) -> anyhow::Result<()> {
     let mut child = ChildGuard(command.spawn().context("starting `orr-daemon run`")?);
 
     let node = NodeBuilder::new().create::<ipc::Service>().context("creating the iceoryx2 node")?;
-    let name = |s: &str| ServiceName::new(s).with_context(|| format!("service name {s:?}"));
-    let cues_name = name(services.cues())?;
-    let objects_name = name(services.objects())?;
-    let cues = CUES_SETTINGS.apply(node.service_builder(&cues_name).publish_subscribe::<Cue>()).open_or_create()?;
-    let cues_event = INPUT_EVENT_SETTINGS.apply(node.service_builder(&cues_name).event()).open_or_create()?;
-    let objects = OBJECTS_SETTINGS
-        .apply(node.service_builder(&objects_name).publish_subscribe::<ObjectList>())
-        .open_or_create()?;
-    let objects_event = INPUT_EVENT_SETTINGS.apply(node.service_builder(&objects_name).event()).open_or_create()?;
-    let referents = REFERENTS_SETTINGS
-        .apply(node.service_builder(&name(services.referents())?).publish_subscribe::<Referent>())
-        .open_or_create()?;
-    let status = STATUS_SETTINGS
-        .apply(node.service_builder(&name(services.status())?).publish_subscribe::<Status>())
-        .open_or_create()?;
+    let OpenServices { cues, cues_event, objects, objects_event, referents, status, .. } = services.open(&node)?;
     let cue_pub = cues.publisher_builder().create()?;
     let cue_notifier = cues_event.notifier_builder().create()?;
     let object_pub = objects.publisher_builder().create()?;

@@ -9,10 +9,7 @@ use iceoryx2::port::publisher::Publisher;
 use iceoryx2::port::subscriber::Subscriber;
 use iceoryx2::prelude::*;
 use iceoryx2::waitset::WaitSetRunResult;
-use orr_msgs::{
-    CUES_SETTINGS, Cue, FIELD_SETTINGS, FieldInfo, INPUT_EVENT_SETTINGS, OBJECTS_SETTINGS, ObjectList,
-    REFERENTS_SETTINGS, Referent, STATE_RECOGNIZED, STATUS_SETTINGS, Services, Status,
-};
+use orr_msgs::{Cue, FieldInfo, ObjectList, OpenServices, Referent, STATE_RECOGNIZED, Services, Status};
 
 use crate::clock::realtime_ns;
 use crate::config::{Config, TickMode};
@@ -143,52 +140,14 @@ struct Ports {
 }
 
 impl Ports {
-    /// Opens (or creates) the services under the prefix with the contract's settings and makes the ports;
-    /// `field_cells` is the length of a field sample.
+    /// Opens (or creates) the services under the prefix with the contract's settings ([`Services::open`])
+    /// and makes the ports; `field_cells` is the length of a field sample.
     fn open(node: &Node<ipc::Service>, services: &Services, field_cells: usize) -> anyhow::Result<Self> {
-        let service_name = |name: &str| ServiceName::new(name).with_context(|| format!("service name {name:?}"));
-        let cues_name = service_name(services.cues())?;
-        let objects_name = service_name(services.objects())?;
-        let open = |what: &str| format!("opening {what} (is another peer using other settings or types?)");
-        let cues = CUES_SETTINGS
-            .apply(node.service_builder(&cues_name).publish_subscribe::<Cue>())
-            .open_or_create()
-            .with_context(|| open(services.cues()))?;
-        let cues_event = INPUT_EVENT_SETTINGS
-            .apply(node.service_builder(&cues_name).event())
-            .open_or_create()
-            .with_context(|| open("the cues event service"))?;
-        let objects = OBJECTS_SETTINGS
-            .apply(node.service_builder(&objects_name).publish_subscribe::<ObjectList>())
-            .open_or_create()
-            .with_context(|| open(services.objects()))?;
-        let objects_event = INPUT_EVENT_SETTINGS
-            .apply(node.service_builder(&objects_name).event())
-            .open_or_create()
-            .with_context(|| open("the objects event service"))?;
-        let referents = REFERENTS_SETTINGS
-            .apply(node.service_builder(&service_name(services.referents())?).publish_subscribe::<Referent>())
-            .enable_safe_overflow(true)
-            .open_or_create()
-            .with_context(|| open(services.referents()))?;
-        let field = FIELD_SETTINGS
-            .apply(
-                node.service_builder(&service_name(services.field())?)
-                    .publish_subscribe::<[f32]>()
-                    .user_header::<FieldInfo>(),
-            )
-            .enable_safe_overflow(true)
-            .open_or_create()
-            .with_context(|| open(services.field()))?;
-        let status = STATUS_SETTINGS
-            .apply(node.service_builder(&service_name(services.status())?).publish_subscribe::<Status>())
-            .enable_safe_overflow(true)
-            .open_or_create()
-            .with_context(|| open(services.status()))?;
-
+        let OpenServices { cues, cues_event, objects, objects_event, referents, field, status } =
+            services.open(node)?;
         // A stalled or crashed subscriber must never block the daemon: the output services are opened with safe
         // overflow (the subscriber's oldest sample is replaced), and should a peer have created one without it,
-        // the open above fails instead; the publishers discard rather than retry on a full buffer besides.
+        // `Services::open` fails instead; the publishers discard rather than retry on a full buffer besides.
         Ok(Self {
             cue_sub: cues.subscriber_builder().create().context("cue subscriber")?,
             cue_listener: cues_event.listener_builder().create().context("cue listener")?,

@@ -11,7 +11,7 @@ use std::io::Write as _;
 use std::time::{Duration, Instant};
 
 use iceoryx2::prelude::*;
-use orr_msgs::{CUES_SETTINGS, Cue, INPUT_EVENT_SETTINGS, REFERENTS_SETTINGS, Referent, Services};
+use orr_msgs::{Cue, Services};
 
 fn arg<T: std::str::FromStr>(args: &[String], i: usize, what: &str) -> T {
     args.get(i).and_then(|s| s.parse().ok()).unwrap_or_else(|| panic!("argument {i} ({what}) missing or invalid"))
@@ -28,24 +28,17 @@ fn main() {
     let prefix: String = arg(&args, 1, "prefix");
     let node_name: String = arg(&args, 2, "node name");
     let mode: String = arg(&args, 3, "mode");
-    let services = Services::new(&prefix).expect("prefix");
     let node =
         NodeBuilder::new().name(&NodeName::new(&node_name).expect("node name")).create::<ipc::Service>().expect("node");
+    let services = Services::new(&prefix).expect("prefix").open(&node).expect("the services");
     match mode.as_str() {
         "cues" => {
             let hz: f64 = arg(&args, 4, "hz");
             let person: u32 = arg(&args, 5, "person");
             let modality: u8 = arg(&args, 6, "modality");
             let (x, y): (f64, f64) = (arg(&args, 7, "x"), arg(&args, 8, "y"));
-            let name = ServiceName::new(services.cues()).expect("name");
-            let cues = CUES_SETTINGS
-                .apply(node.service_builder(&name).publish_subscribe::<Cue>())
-                .open_or_create()
-                .expect("cues");
-            let event =
-                INPUT_EVENT_SETTINGS.apply(node.service_builder(&name).event()).open_or_create().expect("event");
-            let publisher = cues.publisher_builder().create().expect("publisher");
-            let notifier = event.notifier_builder().create().expect("notifier");
+            let publisher = services.cues.publisher_builder().create().expect("publisher");
+            let notifier = services.cues_event.notifier_builder().create().expect("notifier");
             ready();
             let period = Duration::from_secs_f64(1.0 / hz);
             let mut next = Instant::now();
@@ -59,12 +52,7 @@ fn main() {
             }
         }
         "stall" => {
-            let name = ServiceName::new(services.referents()).expect("name");
-            let referents = REFERENTS_SETTINGS
-                .apply(node.service_builder(&name).publish_subscribe::<Referent>())
-                .open_or_create()
-                .expect("referents");
-            let _subscriber = referents.subscriber_builder().create().expect("subscriber");
+            let _subscriber = services.referents.subscriber_builder().create().expect("subscriber");
             ready();
             // Never reads: its buffer fills up and stays full.
             while node.wait(Duration::from_millis(100)).is_ok() {}
