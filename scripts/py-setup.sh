@@ -5,6 +5,9 @@
 # Idempotent and fast on re-runs: the tools are installed only when their pins change (a stamp file
 # in the venv records them) and cargo's incremental target directory makes the rebuild cheap.
 # Needs only python3 (3.9 or newer, with venv and pip), and cargo on PATH.
+#
+# ORR_PY_PROFILE picks the cargo profile of the extension module: release (the default, what users want) or
+# dev (scripts/test.sh: it shares the dependencies the tests compile anyway, and the tests run just as well).
 set -euo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -38,7 +41,8 @@ fi
 # The package: maturin (already in the venv, hence no build isolation) builds the wheel with cargo in
 # the workspace's target directory, and pip installs it. --force-reinstall --no-deps so that a changed
 # source tree always replaces the installed copy even though the version number did not change.
-echo "py-setup: building and installing crates/orr-py"
-"$vpy" -m pip install --quiet --disable-pip-version-check --no-build-isolation --force-reinstall --no-deps \
+profile="${ORR_PY_PROFILE:-release}"
+echo "py-setup: building ($profile profile) and installing crates/orr-py"
+MATURIN_PEP517_ARGS="--profile $profile" "$vpy" -m pip install --quiet --disable-pip-version-check --no-build-isolation --force-reinstall --no-deps \
     "$root/crates/orr-py"
 "$vpy" -c 'import orr; print(f"py-setup: orr {orr.__version__} installed")'

@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
-# The Python test suite: sets up .venv and builds the package (scripts/py-setup.sh), then runs pytest and
-# checks the hand-written stubs against the native module with mypy.stubtest.
+# The Python test suite: sets up .venv and builds the package (scripts/py-setup.sh; skipped when
+# ORR_PY_SETUP_DONE=1, as scripts/test.sh sets after running it), then runs pytest and checks the
+# hand-written stubs against the native module with mypy.stubtest.
 set -euo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-"$root/scripts/py-setup.sh"
+[ "${ORR_PY_SETUP_DONE:-0}" = 1 ] || "$root/scripts/py-setup.sh"
 vpy="$root/.venv/bin/python"
 
 cd "$root/crates/orr-py"

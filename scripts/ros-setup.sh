@@ -10,6 +10,8 @@
 # the same build serves Debian's Python 3.11).
 #
 #   scripts/ros-setup.sh            # needs root (or sudo) only when the packages are missing
+#
+# ORR_PY_PROFILE picks the cargo profile of the wheel, as in scripts/py-setup.sh (default release).
 set -euo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -69,6 +71,7 @@ fi
 
 # 3. The package, built in-tree by the venv's maturin (no build isolation) with cargo's incremental target
 #    directory; --force-reinstall --no-deps so that a changed source tree always replaces the installed copy.
-echo "ros-setup: building and installing crates/orr-py into .venv-ros"
-"${pip[@]}" --no-build-isolation --force-reinstall --no-deps "$root/crates/orr-py"
+profile="${ORR_PY_PROFILE:-release}"  # as in scripts/py-setup.sh
+echo "ros-setup: building ($profile profile) and installing crates/orr-py into .venv-ros"
+MATURIN_PEP517_ARGS="--profile $profile" "${pip[@]}" --no-build-isolation --force-reinstall --no-deps "$root/crates/orr-py"
 "$vpy" -c 'import orr, orr.ros, rospy; print(f"ros-setup: orr {orr.__version__} with rospy in .venv-ros")'

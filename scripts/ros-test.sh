@@ -2,7 +2,8 @@
 # The ROS bridge tests (crates/orr-py/tests_ros): unit tests of orr.ros.convert, and end-to-end tests with a
 # private roscore per test, the real orr-daemon and the bridge node. Needs ROS 1 from Debian's packages
 # (scripts/ros-setup.sh installs them); without ROS it says so and skips (exit 0), unless ORR_REQUIRE_ROS=1,
-# then it fails. Sets up .venv-ros (scripts/ros-setup.sh: incremental) and builds the daemon first; checks
+# then it fails. Sets up .venv-ros (scripts/ros-setup.sh: incremental; skipped when ORR_ROS_SETUP_DONE=1, as
+# .ci/run sets after running it) and builds the daemon first; checks
 # orr.ros and the tests with mypy (strict, tests_ros/mypy.ini).
 #
 #   scripts/ros-test.sh [pytest args...]
@@ -21,7 +22,7 @@ if ! command -v roscore >/dev/null ||
     exit 0
 fi
 
-scripts/ros-setup.sh
+[ "${ORR_ROS_SETUP_DONE:-0}" = 1 ] || scripts/ros-setup.sh
 cargo build --quiet -p orr-daemon --bins
 export ORR_DAEMON="${ORR_DAEMON:-$root/target/debug/orr-daemon}"
 

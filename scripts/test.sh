@@ -4,14 +4,40 @@
 #
 #   scripts/test.sh
 #
-# Steps: formatting, clippy with warnings denied, the binaries (end-to-end tests start the real daemon),
-# the Python package (venv + maturin build through pip), the Rust tests, the bench smoke run, the Python tests
-# and the stub check, and the ROS bridge tests when ROS is installed (scripts/ros-setup.sh installs it; CI does).
+# Steps: formatting, clippy with warnings denied, the Python package (venv + maturin build through pip, once),
+# the daemon binary (the Python and ROS tests start it), the Rust tests (the end-to-end tests build their own
+# copy of the daemon), the bench smoke run, the Python tests and the stub check, and the ROS bridge tests when
+# ROS is installed (scripts/ros-setup.sh installs it; CI does). Each step's time is printed at the end.
+#
+# Three builds are unavoidable (clippy's check build, the dev build of the tests, the extension module); the
+# extension is built with the dev profile here (ORR_PY_PROFILE=dev), so that it shares its dependencies with the
+# dev build instead of compiling them a third time with optimisations. A plain `scripts/py-setup.sh` still
+# builds release.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
 
-step() { printf '\n==> %s\n' "$*"; }
+times=()
+step_name=""
+step_start=$SECONDS
+end_step() {
+    if [ -n "$step_name" ]; then
+        times+=("$(printf '%5d s  %s' $((SECONDS - step_start)) "$step_name")")
+    fi
+}
+step() {
+    end_step
+    step_name="$*"
+    step_start=$SECONDS
+    printf '\n==> %s\n' "$*"
+}
+summary() {
+    end_step
+    printf '\n==> time per step\n'
+    printf '%s\n' "${times[@]}"
+    printf '%5d s  total\n' "$SECONDS"
+}
+trap summary EXIT
 
 step "cargo fmt --all --check"
 cargo fmt --all --check
@@ -19,12 +45,15 @@ cargo fmt --all --check
 step "cargo clippy --workspace --all-targets -- -D warnings"
 cargo clippy --workspace --all-targets -- -D warnings
 
-step "cargo build --workspace --bins (the end-to-end tests start the real binaries)"
-cargo build --workspace --bins
-
-step "Python package: venv and maturin build (scripts/py-setup.sh)"
+step "Python package: venv and maturin build, dev profile (scripts/py-setup.sh)"
+export ORR_PY_PROFILE="${ORR_PY_PROFILE:-dev}"
 scripts/py-setup.sh
 export ORR_PYTHON="$root/.venv/bin/python"
+# The Python end-to-end tests in tests/ fail instead of skipping when the venv or the wheel is missing.
+export ORR_REQUIRE_PYTHON=1
+
+step "cargo build -p orr-daemon --bins (the Python, ROS and bench tests start target/debug/orr-daemon)"
+cargo build -p orr-daemon --bins
 
 step "cargo test --workspace --exclude orr-py"
 cargo test --workspace --exclude orr-py
@@ -34,8 +63,8 @@ if [ -f benches/Cargo.toml ] && grep -q '^\[\[bench\]\]' benches/Cargo.toml; the
     cargo test -p orr-benches --benches
 fi
 
-step "Python tests and stub check (scripts/py-test.sh)"
-scripts/py-test.sh
+step "Python tests and stub check (scripts/py-test.sh; the package was built above)"
+ORR_PY_SETUP_DONE=1 scripts/py-test.sh
 
 step "ROS bridge tests (scripts/ros-test.sh; they skip, saying so, when ROS is not installed)"
 scripts/ros-test.sh
