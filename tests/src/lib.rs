@@ -17,7 +17,6 @@ use iceoryx2::port::publisher::Publisher;
 use iceoryx2::port::subscriber::Subscriber;
 use iceoryx2::prelude::*;
 use orr_msgs::{Cue, ObjectList, OpenServices, Referent, Services, Status};
-use serde_json::Value;
 
 /// Generous timeout for anything the tests wait for.
 pub const TIMEOUT: Duration = Duration::from_secs(20);
@@ -260,26 +259,6 @@ impl Peer {
             }
         }
         (false, seen)
-    }
-}
-
-/// The first place where `actual` differs from `expected`: objects on `expected`'s keys, arrays element by
-/// element.
-pub fn first_mismatch(path: &str, expected: &Value, actual: &Value) -> Option<String> {
-    match (expected, actual) {
-        (Value::Object(e), Value::Object(a)) => e.iter().find_map(|(key, ev)| match a.get(key) {
-            Some(av) => first_mismatch(&format!("{path}.{key}"), ev, av),
-            None => Some(format!("{path}.{key}: missing (expected {ev})")),
-        }),
-        (Value::Array(e), Value::Array(a)) => {
-            let found =
-                e.iter().zip(a).enumerate().find_map(|(i, (ev, av))| first_mismatch(&format!("{path}[{i}]"), ev, av));
-            found.or_else(|| {
-                (e.len() != a.len()).then(|| format!("{path}: {} elements expected, {} found", e.len(), a.len()))
-            })
-        }
-        (e, a) if e == a => None,
-        (e, a) => Some(format!("{path}: expected {e}, found {a}")),
     }
 }
 

@@ -1,11 +1,11 @@
-//! Through the official `iceoryx2` Python wheel: a Python publisher into the real daemon, and the layout
-//! the CLI prints against the ctypes mirror. Skipped, with the reason printed, without the interpreter or the
+//! Through the official `iceoryx2` Python wheel: a Python publisher into the real daemon. (That the ctypes
+//! mirror matches the contract is orr-msgs' `python_mirror` test; that `msgs layout` prints the contract is
+//! `cli::msgs_layout_is_the_contract`.) Skipped, with the reason printed, without the interpreter or the
 //! wheel, unless `ORR_REQUIRE_PYTHON=1` (set by scripts/test.sh): then they fail.
 
 use std::process::Command;
 
-use orr_tests::{Daemon, Peer, first_mismatch, python_or_skip, run_cli, unique_prefix, workspace_root};
-use serde_json::Value;
+use orr_tests::{Daemon, Peer, python_or_skip, unique_prefix, workspace_root};
 
 use crate::tmp_dir;
 
@@ -37,24 +37,4 @@ fn a_python_publisher_gets_its_object_recognised() {
     );
     assert!(stdout.contains("recognized object 3"), "{stdout}");
     assert!(daemon.terminate().success());
-}
-
-#[test]
-fn msgs_layout_equals_the_python_mirror() {
-    let Some(python) = python_or_skip() else {
-        return;
-    };
-    let out = Command::new(&python)
-        .arg(workspace_root().join("tests/python/describe_msgs.py"))
-        .arg(msgs_py())
-        .output()
-        .expect("running describe_msgs.py");
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let mirror: Value = serde_json::from_slice(&out.stdout).expect("JSON from Python");
-    let cli = run_cli(&["msgs", "layout"]);
-    assert!(cli.status.success());
-    let layout: Value = serde_json::from_slice(&cli.stdout).expect("JSON from orr-daemon msgs layout");
-    if let Some(m) = first_mismatch("layout", &layout, &mirror) {
-        panic!("`orr-daemon msgs layout` and msgs.py disagree: {m}");
-    }
 }

@@ -105,6 +105,8 @@ fn generated_mirror_is_up_to_date() {
 #[test]
 fn python_mirror_agrees_with_rust() {
     let Some(python) = python_description() else {
+        let required = std::env::var_os("ORR_REQUIRE_PYTHON").is_some_and(|v| v == "1");
+        assert!(!required, "ORR_REQUIRE_PYTHON=1 (scripts/test.sh) but python3 is not on PATH");
         println!("skipped: python3 is not on PATH");
         return;
     };
