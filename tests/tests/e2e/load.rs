@@ -139,8 +139,12 @@ fn load_run(name: &str, secs: f64) -> LoadReport {
     let log = daemon.log_text();
     assert!(!log.contains("panicked"), "{log}");
 
-    // Every tick from the one where all four persons are tracked: one referent per person.
-    let first_full = referents.iter().filter(|r| r.person_id == PUBLISHERS - 1).map(|r| r.tick).min().expect("ticks");
+    // Every tick from the one where all four persons are tracked: one referent per person. (The publisher
+    // threads connect in any order on a loaded machine, so that is the latest of the persons' first ticks.)
+    let first_full = (0..PUBLISHERS)
+        .map(|p| referents.iter().filter(|r| r.person_id == p).map(|r| r.tick).min().expect("every person ticks"))
+        .max()
+        .expect("persons");
     let last = referents.iter().map(|r| r.tick).max().expect("ticks");
     let full: Vec<&Referent> = referents.iter().filter(|r| r.tick >= first_full).collect();
     for t in first_full..=last {
