@@ -1,8 +1,11 @@
 //! Helpers for the end-to-end tests: start the real `orr-daemon` binary on a unique service prefix, talk to
-//! it through real iceoryx2 ports, stop it with SIGTERM.
+//! it through real iceoryx2 ports, stop it with SIGTERM; and [`fuzzing`], the bodies of the fuzz targets.
 //!
-//! The binary is `target/<profile>/orr-daemon` next to the test executable's `deps/` folder (build it with
-//! `cargo build --bins` first), or `$ORR_DAEMON_BIN`.
+//! The binary is `orr-daemon-e2e`, the daemon's own `main.rs` built by cargo as a binary of this package
+//! (`src/bin/orr-daemon-e2e.rs`), so `cargo test -p orr-tests` always runs the daemon of the current source;
+//! `$ORR_DAEMON_BIN` runs another one (an installed binary) instead.
+
+pub mod fuzzing;
 
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, ExitStatus, Output, Stdio};
@@ -13,11 +16,7 @@ use iceoryx2::port::notifier::Notifier;
 use iceoryx2::port::publisher::Publisher;
 use iceoryx2::port::subscriber::Subscriber;
 use iceoryx2::prelude::*;
-use orr_msgs::{
-    CUES_SETTINGS, Cue, INPUT_EVENT_SETTINGS, OBJECTS_SETTINGS, ObjectList, REFERENTS_SETTINGS, Referent,
-    STATUS_SETTINGS, Services, Status,
-};
-use serde_json::Value;
+use orr_msgs::{Cue, ObjectList, OpenServices, Referent, Services, Status};
 
 /// Generous timeout for anything the tests wait for.
 pub const TIMEOUT: Duration = Duration::from_secs(20);
@@ -27,19 +26,20 @@ pub fn workspace_root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..")
 }
 
-/// The daemon binary: `$ORR_DAEMON_BIN`, else `orr-daemon` in the profile folder of the running test.
+/// The daemon binary: `$ORR_DAEMON_BIN`, else `orr-daemon-e2e` in the profile folder of the running test,
+/// which cargo built from the current source together with the test.
 ///
 /// # Panics
-/// If it does not exist (with a hint to run `cargo build --bins`).
+/// If it does not exist (a test executable run outside `cargo test`).
 pub fn daemon_bin() -> PathBuf {
     if let Some(bin) = std::env::var_os("ORR_DAEMON_BIN") {
         return PathBuf::from(bin);
     }
     let exe = std::env::current_exe().expect("the test executable's path");
-    // target/<profile>/deps/e2e-<hash> -> target/<profile>/orr-daemon
+    // target/<profile>/deps/e2e-<hash> -> target/<profile>/orr-daemon-e2e
     let profile_dir = exe.parent().and_then(Path::parent).expect("target/<profile>");
-    let bin = profile_dir.join("orr-daemon");
-    assert!(bin.exists(), "{} is missing: run `cargo build --bins` before `cargo test`", bin.display());
+    let bin = profile_dir.join(format!("orr-daemon-e2e{}", std::env::consts::EXE_SUFFIX));
+    assert!(bin.exists(), "{} is missing: run the tests with `cargo test -p orr-tests`", bin.display());
     bin
 }
 
@@ -182,31 +182,8 @@ impl Peer {
         iceoryx2::prelude::set_log_level_from_env_or(iceoryx2::prelude::LogLevel::Error);
         let services = Services::new(prefix).expect("prefix");
         let node = builder.create::<ipc::Service>().expect("node");
-        let name = |s: &str| ServiceName::new(s).expect("service name");
-        let cues_name = name(services.cues());
-        let objects_name = name(services.objects());
-        let cues = CUES_SETTINGS
-            .apply(node.service_builder(&cues_name).publish_subscribe::<Cue>())
-            .open_or_create()
-            .expect("cues");
-        let cues_event =
-            INPUT_EVENT_SETTINGS.apply(node.service_builder(&cues_name).event()).open_or_create().expect("cues event");
-        let objects = OBJECTS_SETTINGS
-            .apply(node.service_builder(&objects_name).publish_subscribe::<ObjectList>())
-            .open_or_create()
-            .expect("objects");
-        let objects_event = INPUT_EVENT_SETTINGS
-            .apply(node.service_builder(&objects_name).event())
-            .open_or_create()
-            .expect("objects event");
-        let referents = REFERENTS_SETTINGS
-            .apply(node.service_builder(&name(services.referents())).publish_subscribe::<Referent>())
-            .open_or_create()
-            .expect("referents");
-        let status = STATUS_SETTINGS
-            .apply(node.service_builder(&name(services.status())).publish_subscribe::<Status>())
-            .open_or_create()
-            .expect("status");
+        let OpenServices { cues, cues_event, objects, objects_event, referents, status, .. } =
+            services.open(&node).expect("the services");
         Self {
             objects: objects.publisher_builder().create().expect("object publisher"),
             objects_notifier: objects_event.notifier_builder().create().expect("object notifier"),
@@ -285,26 +262,6 @@ impl Peer {
     }
 }
 
-/// The first place where `actual` differs from `expected`: objects on `expected`'s keys, arrays element by
-/// element.
-pub fn first_mismatch(path: &str, expected: &Value, actual: &Value) -> Option<String> {
-    match (expected, actual) {
-        (Value::Object(e), Value::Object(a)) => e.iter().find_map(|(key, ev)| match a.get(key) {
-            Some(av) => first_mismatch(&format!("{path}.{key}"), ev, av),
-            None => Some(format!("{path}.{key}: missing (expected {ev})")),
-        }),
-        (Value::Array(e), Value::Array(a)) => {
-            let found =
-                e.iter().zip(a).enumerate().find_map(|(i, (ev, av))| first_mismatch(&format!("{path}[{i}]"), ev, av));
-            found.or_else(|| {
-                (e.len() != a.len()).then(|| format!("{path}: {} elements expected, {} found", e.len(), a.len()))
-            })
-        }
-        (e, a) if e == a => None,
-        (e, a) => Some(format!("{path}: expected {e}, found {a}")),
-    }
-}
-
 /// The Python interpreter for the wheel tests: `$ORR_PYTHON`, else `<workspace>/.venv/bin/python`; `Err` with
 /// the reason to skip when it is missing or lacks the `iceoryx2` module.
 pub fn python_with_iceoryx2() -> Result<PathBuf, String> {
@@ -322,6 +279,24 @@ pub fn python_with_iceoryx2() -> Result<PathBuf, String> {
             Err(format!("{} has no iceoryx2 module: {}", python.display(), String::from_utf8_lossy(&o.stderr).trim()))
         }
         Err(e) => Err(format!("cannot run {}: {e}", python.display())),
+    }
+}
+
+/// The Python interpreter of [`python_with_iceoryx2`], or `None` after printing why the test is skipped.
+///
+/// # Panics
+/// Instead of skipping when `ORR_REQUIRE_PYTHON=1` (the test command sets it, so that CI cannot pass without
+/// running the Python tests).
+pub fn python_or_skip() -> Option<PathBuf> {
+    match python_with_iceoryx2() {
+        Ok(python) => Some(python),
+        Err(reason) if std::env::var_os("ORR_REQUIRE_PYTHON").is_some_and(|v| v == "1") => {
+            panic!("ORR_REQUIRE_PYTHON=1 but {reason} (scripts/py-setup.sh makes the venv)")
+        }
+        Err(reason) => {
+            println!("skipped: {reason}");
+            None
+        }
     }
 }
 

@@ -13,17 +13,14 @@ use iceoryx2::port::publisher::Publisher;
 use iceoryx2::port::subscriber::Subscriber;
 use iceoryx2::prelude::*;
 use iceoryx2::waitset::WaitSetRunResult;
-use orr_msgs::{
-    CUES_SETTINGS, Cue, FIELD_SETTINGS, FieldInfo, INPUT_EVENT_SETTINGS, OBJECTS_SETTINGS, ObjectList,
-    REFERENTS_SETTINGS, Referent, STATE_RECOGNIZED, STATUS_SETTINGS, Services, Status,
-};
+use orr_msgs::{Cue, FieldInfo, ObjectList, OpenServices, Referent, STATE_RECOGNIZED, Services, Status};
 
 use crate::clock::realtime_ns;
 use crate::config::{Config, TickMode};
 use crate::foxglove::{self, GridGeometry, SceneObject};
 use crate::live::{Frame, LiveServer};
 use crate::pipeline::{CueView, Pipeline};
-use crate::ratelimit::RejectLog;
+use crate::ratelimit::{RejectLog, Source};
 use crate::reconfigure::{Change, ChangeQueue, Changes, Reload};
 use crate::record::Recorder;
 
@@ -120,7 +117,7 @@ pub fn run(config: &Config, options: &RunOptions) -> anyhow::Result<()> {
 
     tracing::info!(
         prefix = services.prefix(),
-        rate_hz = config.daemon.rate_hz,
+        rate_hz = config.rate_hz(),
         tick_mode = config.daemon.tick_mode.name(),
         field_rate_hz = config.daemon.field_rate_hz,
         record = ?service.recorder.as_ref().and_then(|r| r.path()).map(|p| p.display().to_string()),
@@ -168,52 +165,14 @@ struct Ports {
 }
 
 impl Ports {
-    /// Opens (or creates) the services under the prefix with the contract's settings and makes the ports;
-    /// `field_cells` is the length of a field sample.
+    /// Opens (or creates) the services under the prefix with the contract's settings ([`Services::open`])
+    /// and makes the ports; `field_cells` is the length of a field sample.
     fn open(node: &Node<ipc::Service>, services: &Services, field_cells: usize) -> anyhow::Result<Self> {
-        let service_name = |name: &str| ServiceName::new(name).with_context(|| format!("service name {name:?}"));
-        let cues_name = service_name(services.cues())?;
-        let objects_name = service_name(services.objects())?;
-        let open = |what: &str| format!("opening {what} (is another peer using other settings or types?)");
-        let cues = CUES_SETTINGS
-            .apply(node.service_builder(&cues_name).publish_subscribe::<Cue>())
-            .open_or_create()
-            .with_context(|| open(services.cues()))?;
-        let cues_event = INPUT_EVENT_SETTINGS
-            .apply(node.service_builder(&cues_name).event())
-            .open_or_create()
-            .with_context(|| open("the cues event service"))?;
-        let objects = OBJECTS_SETTINGS
-            .apply(node.service_builder(&objects_name).publish_subscribe::<ObjectList>())
-            .open_or_create()
-            .with_context(|| open(services.objects()))?;
-        let objects_event = INPUT_EVENT_SETTINGS
-            .apply(node.service_builder(&objects_name).event())
-            .open_or_create()
-            .with_context(|| open("the objects event service"))?;
-        let referents = REFERENTS_SETTINGS
-            .apply(node.service_builder(&service_name(services.referents())?).publish_subscribe::<Referent>())
-            .enable_safe_overflow(true)
-            .open_or_create()
-            .with_context(|| open(services.referents()))?;
-        let field = FIELD_SETTINGS
-            .apply(
-                node.service_builder(&service_name(services.field())?)
-                    .publish_subscribe::<[f32]>()
-                    .user_header::<FieldInfo>(),
-            )
-            .enable_safe_overflow(true)
-            .open_or_create()
-            .with_context(|| open(services.field()))?;
-        let status = STATUS_SETTINGS
-            .apply(node.service_builder(&service_name(services.status())?).publish_subscribe::<Status>())
-            .enable_safe_overflow(true)
-            .open_or_create()
-            .with_context(|| open(services.status()))?;
-
+        let OpenServices { cues, cues_event, objects, objects_event, referents, field, status } =
+            services.open(node)?;
         // A stalled or crashed subscriber must never block the daemon: the output services are opened with safe
         // overflow (the subscriber's oldest sample is replaced), and should a peer have created one without it,
-        // the open above fails instead; the publishers discard rather than retry on a full buffer besides.
+        // `Services::open` fails instead; the publishers discard rather than retry on a full buffer besides.
         Ok(Self {
             cue_sub: cues.subscriber_builder().create().context("cue subscriber")?,
             cue_listener: cues_event.listener_builder().create().context("cue listener")?,
@@ -286,7 +245,7 @@ impl Ticker {
     fn new(config: &Config, started: Instant) -> Self {
         Self {
             event_mode: config.daemon.tick_mode == TickMode::Event,
-            period: config.daemon.tick_period(),
+            period: config.tick_period(),
             min_interval: Duration::from_secs_f64(config.daemon.event_min_interval_secs),
             started,
             last_tick: None,
@@ -341,7 +300,7 @@ impl FieldSchedule {
         let d = &config.daemon;
         match (d.field_rate_hz > 0.0, d.tick_mode) {
             (false, _) => Self::Off,
-            (true, TickMode::Fixed) => Self::EveryKthTick(((d.rate_hz / d.field_rate_hz).round() as u64).max(1)),
+            (true, TickMode::Fixed) => Self::EveryKthTick(((config.rate_hz() / d.field_rate_hz).round() as u64).max(1)),
             (true, TickMode::Event) => {
                 Self::ByTickTime { period_ns: (1e9 / d.field_rate_hz) as i64, next_ns: i64::MIN }
             }
@@ -521,7 +480,7 @@ impl<'p> Service<'p> {
             let recv_ns = realtime_ns();
             let outcome = self.pipeline.on_objects(&list, recv_ns);
             if let Err(r) = &outcome {
-                self.reject_log.warn(r.reason, &r.detail);
+                self.reject_log.warn(r.reason, Source::Objects, &r.detail);
             }
             record(&mut self.recorder, |rec| rec.objects(&list, recv_ns, &outcome));
         });
@@ -530,7 +489,13 @@ impl<'p> Service<'p> {
             let outcome = self.pipeline.on_cue(&cue, recv_ns);
             match &outcome {
                 Ok(()) => self.ticker.cue_accepted(),
-                Err(r) => self.reject_log.warn(r.reason, &r.detail),
+                Err(r) => {
+                    self.reject_log.warn(
+                        r.reason,
+                        Source::Cue { person_id: cue.person_id, modality: cue.modality },
+                        &r.detail,
+                    );
+                }
             }
             record(&mut self.recorder, |rec| rec.cue(&cue, recv_ns, &outcome));
         });
