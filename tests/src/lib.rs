@@ -129,6 +129,14 @@ impl Daemon {
 }
 
 impl Daemon {
+    /// Its exit status, if it has exited (by itself or by a signal): the process is reaped then, and it is no
+    /// longer signalled on drop.
+    pub fn exited(&mut self) -> Option<ExitStatus> {
+        let status = self.child.as_mut()?.try_wait().ok().flatten()?;
+        self.child = None;
+        Some(status)
+    }
+
     /// Kills it with SIGKILL (no chance to clean up) and waits.
     pub fn kill(&mut self) {
         let mut child = self.child.take().expect("a running daemon");
@@ -199,6 +207,13 @@ impl Peer {
     pub fn send_objects(&self, list: ObjectList) {
         self.objects.send_copy(list).expect("send objects");
         self.objects_notifier.notify().expect("notify objects");
+    }
+
+    /// Sends an object list and notifies; the error, should either fail (a test that kills the daemon under it).
+    pub fn try_send_objects(&self, list: ObjectList) -> Result<(), String> {
+        self.objects.send_copy(list).map_err(|e| format!("send objects: {e:?}"))?;
+        self.objects_notifier.notify().map_err(|e| format!("notify objects: {e:?}"))?;
+        Ok(())
     }
 
     /// Sends a cue and notifies.
@@ -387,6 +402,11 @@ impl PeerProcess {
         self.child.as_ref().expect("running").id()
     }
 
+    /// Whether it is still running (a stopped process is running).
+    pub fn is_running(&mut self) -> bool {
+        self.child.as_mut().is_some_and(|c| c.try_wait().ok().flatten().is_none())
+    }
+
     /// SIGKILL (no chance to clean up) and wait.
     pub fn kill(&mut self) {
         if let Some(mut child) = self.child.take() {
@@ -414,4 +434,49 @@ pub fn wait_until(timeout: Duration, mut done: impl FnMut() -> bool) -> bool {
         }
         std::thread::sleep(Duration::from_millis(20));
     }
+}
+
+/// Sends `signal` (`libc::SIGSTOP`, `SIGCONT`, `SIGKILL`, ...) to the process `pid`; whether it was delivered.
+pub fn send_signal(pid: u32, signal: libc::c_int) -> bool {
+    let Ok(pid) = libc::pid_t::try_from(pid) else { return false };
+    // SAFETY: kill(2) with a plain pid (never 0 or -1: those would signal a group).
+    pid > 0 && unsafe { libc::kill(pid, signal) } == 0
+}
+
+/// The iceoryx2 files (shared memory under `/dev/shm`, and the node and service files under its root folder)
+/// that the processes `pids` created and that still exist. iceoryx2 0.10 names every such file after a
+/// `UniqueSystemId` (a decimal `u128`: seconds, nanoseconds, pid, counter, 32 bits each from the low end), so the
+/// creator of a file is read from its name.
+pub fn iceoryx2_files_of(pids: &[u32]) -> Vec<String> {
+    let root = iceoryx2::config::Config::global_config().global.root_path().to_string();
+    let dirs = [PathBuf::from("/dev/shm"), Path::new(&root).join("nodes"), Path::new(&root).join("services")];
+    let created_by = |name: &str| {
+        name.split(|c: char| !c.is_ascii_digit())
+            .filter(|part| part.len() >= 20)
+            .filter_map(|part| part.parse::<u128>().ok())
+            .any(|id| pids.contains(&(((id >> 64) & 0xffff_ffff) as u32)))
+    };
+    let mut files = Vec::new();
+    for dir in dirs {
+        for entry in std::fs::read_dir(&dir).into_iter().flatten().flatten() {
+            let name = entry.file_name().to_string_lossy().into_owned();
+            if created_by(&name) {
+                files.push(dir.join(name).display().to_string());
+            }
+        }
+    }
+    files
+}
+
+/// The iceoryx2 services whose name starts with `prefix` (as iceoryx2's service list has them).
+pub fn services_with_prefix(prefix: &str) -> Vec<String> {
+    let mut names = Vec::new();
+    let _ = ipc::Service::list(iceoryx2::config::Config::global_config(), |details| {
+        let name = details.static_details.name().as_str();
+        if name.starts_with(prefix) {
+            names.push(name.to_owned());
+        }
+        CallbackProgression::Continue
+    });
+    names
 }

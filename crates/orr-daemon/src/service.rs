@@ -142,9 +142,13 @@ pub fn run(config: &Config, options: &RunOptions) -> anyhow::Result<()> {
         let hung_up = hangup.swap(false, Ordering::Relaxed);
         service.turn(interval_fired, hung_up);
         match result {
-            Ok(WaitSetRunResult::Interrupt) if hung_up => {}
-            // iceoryx2 reports a signal that interrupted the wait as `Interrupt`, whichever it was.
-            Ok(WaitSetRunResult::TerminationRequest | WaitSetRunResult::Interrupt) => break Ok(()),
+            // iceoryx2 reports any signal that cut the wait short (EINTR) as `Interrupt`, whichever it was: SIGHUP,
+            // and SIGCONT after a SIGSTOP, which interrupts epoll_wait on Linux even without a handler (signal(7)).
+            // Stopping on it made a `kill -STOP`/`kill -CONT` (a debugger, job control) end the daemon with 0, which
+            // `Restart=on-failure` does not restart. SIGTERM and SIGINT are caught by iceoryx2's own handler: the
+            // next wait returns `TerminationRequest` before it sleeps.
+            Ok(WaitSetRunResult::Interrupt) => {}
+            Ok(WaitSetRunResult::TerminationRequest) => break Ok(()),
             Ok(_) => {}
             Err(e) => break Err(anyhow::anyhow!("the WaitSet failed: {e:?}")),
         }

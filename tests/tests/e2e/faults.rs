@@ -1,11 +1,11 @@
-//! Faults with real processes and SIGKILL: a publisher killed mid-stream, a subscriber that stops reading (and
-//! then dies). The daemon killed and restarted on the same prefix, and a recording cut short and recovered, are
+//! Faults with real processes and signals: a publisher killed mid-stream, a subscriber that stops reading (and
+//! then dies), the daemon stopped and continued (SIGSTOP, SIGCONT). The daemon killed and restarted on the same prefix, and a recording cut short and recovered, are
 //! in `recording.rs` (`a_sigkilled_daemon_loses_at_most_the_last_chunk_and_restarts_cleanly`).
 
 use std::time::{Duration, Instant};
 
 use orr_msgs::{Cue, MODALITY_GAZE, MODALITY_POINTING, Referent, STATE_IDLE, STATE_RECOGNIZED};
-use orr_tests::{Daemon, Peer, PeerProcess, TIMEOUT, count_nodes, now_ns, unique_prefix, wait_until};
+use orr_tests::{Daemon, Peer, PeerProcess, TIMEOUT, count_nodes, now_ns, send_signal, unique_prefix, wait_until};
 
 use crate::{peer_bin, three_objects, tmp_dir};
 
@@ -104,4 +104,33 @@ fn a_subscriber_that_stops_reading_never_blocks_the_daemon() {
     // nothing blocked. Printed for the reader.
     eprintln!("tick overruns while a subscriber stalled: {}", status.tick_overruns);
     assert!(daemon.terminate().success(), "{}", daemon.log_text());
+}
+
+/// Before the chaos test found it, SIGCONT after a SIGSTOP ended the daemon with exit 0 (the WaitSet's wait came
+/// back interrupted, which the loop took for SIGINT), and `Restart=on-failure` does not restart a clean exit.
+#[test]
+fn a_stopped_and_continued_daemon_goes_on_and_sigint_still_stops_it() {
+    let prefix = unique_prefix("stop-cont");
+    let peer = Peer::new(&prefix);
+    let mut daemon = Daemon::start(&prefix, &[], &tmp_dir());
+    peer.wait_ready(&daemon);
+    peer.send_objects(three_objects(now_ns()));
+    for _ in 0..3 {
+        assert!(send_signal(daemon.pid(), libc::SIGSTOP));
+        std::thread::sleep(Duration::from_millis(300));
+        assert!(send_signal(daemon.pid(), libc::SIGCONT));
+        std::thread::sleep(Duration::from_millis(200));
+    }
+    assert!(daemon.is_running(), "SIGSTOP and SIGCONT ended the daemon\n{}", daemon.log_text());
+    let (ok, _) =
+        peer.drive_until(TIMEOUT, |t| Some(Cue::point(t, 0, MODALITY_POINTING, 1.5, 0.5)), |r| recognized(r, 0, 3));
+    assert!(ok, "no recognition after SIGSTOP and SIGCONT\n{}", daemon.log_text());
+    assert!(send_signal(daemon.pid(), libc::SIGINT));
+    let mut status = None;
+    let stopped = wait_until(TIMEOUT, || {
+        status = daemon.exited();
+        status.is_some()
+    });
+    assert!(stopped, "SIGINT did not stop the daemon within {TIMEOUT:?}\n{}", daemon.log_text());
+    assert!(status.is_some_and(|s| s.success()), "SIGINT: {status:?}\n{}", daemon.log_text());
 }
