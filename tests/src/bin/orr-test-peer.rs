@@ -3,6 +3,7 @@
 //! ```text
 //! orr-test-peer PREFIX NODE_NAME cues HZ PERSON MODALITY X Y   # point cues at (X, Y) at HZ until killed
 //! orr-test-peer PREFIX NODE_NAME stall                         # a referent subscriber that never reads
+//! orr-test-peer PREFIX NODE_NAME read                          # reads referents and status as they come
 //! ```
 //!
 //! Prints `ready` on stdout once its ports exist; ends cleanly on SIGTERM or SIGINT.
@@ -10,11 +11,18 @@
 use std::io::Write as _;
 use std::time::{Duration, Instant};
 
+use iceoryx2::node::NodeWaitFailure;
 use iceoryx2::prelude::*;
 use orr_msgs::{Cue, Services};
 
 fn arg<T: std::str::FromStr>(args: &[String], i: usize, what: &str) -> T {
     args.get(i).and_then(|s| s.parse().ok()).unwrap_or_else(|| panic!("argument {i} ({what}) missing or invalid"))
+}
+
+/// Waits `cycle` on the node; false on SIGTERM or SIGINT. A sleep cut short by another signal (SIGCONT after a
+/// SIGSTOP interrupts it on Linux) goes on.
+fn alive(node: &Node<ipc::Service>, cycle: Duration) -> bool {
+    !matches!(node.wait(cycle), Err(NodeWaitFailure::TerminationRequest))
 }
 
 fn ready() {
@@ -42,7 +50,7 @@ fn main() {
             ready();
             let period = Duration::from_secs_f64(1.0 / hz);
             let mut next = Instant::now();
-            while node.wait(Duration::ZERO).is_ok() {
+            while alive(&node, Duration::ZERO) {
                 publisher.send_copy(Cue::point(orr_tests::now_ns(), person, modality, x, y)).expect("send");
                 notifier.notify().expect("notify");
                 next += period;
@@ -55,7 +63,21 @@ fn main() {
             let _subscriber = services.referents.subscriber_builder().create().expect("subscriber");
             ready();
             // Never reads: its buffer fills up and stays full.
-            while node.wait(Duration::from_millis(100)).is_ok() {}
+            while alive(&node, Duration::from_millis(100)) {}
+        }
+        "read" => {
+            let referents = services.referents.subscriber_builder().create().expect("subscriber");
+            let status = services.status.subscriber_builder().create().expect("subscriber");
+            ready();
+            // Holds each sample while it looks at it, so that a SIGKILL may well catch it holding one.
+            while alive(&node, Duration::from_millis(5)) {
+                while let Ok(Some(r)) = referents.receive() {
+                    std::hint::black_box(r.tick);
+                }
+                while let Ok(Some(s)) = status.receive() {
+                    std::hint::black_box(s.ticks);
+                }
+            }
         }
         other => panic!("unknown mode {other:?}"),
     }

@@ -191,7 +191,7 @@ fn check_counters(s: &Status, cues_sent: u64, lists_sent: u64) {
 }
 
 /// RSS after the warm-up (the first quarter of the run): the largest rise over it, KiB.
-fn rss_growth_kib(rss: &[(f64, u64)], secs: f64) -> u64 {
+pub(crate) fn rss_growth_kib(rss: &[(f64, u64)], secs: f64) -> u64 {
     let warm: Vec<u64> = rss.iter().filter(|(t, _)| *t >= secs / 4.0).map(|(_, k)| *k).collect();
     let (first, max) = (warm.first().copied().unwrap_or(0), warm.iter().copied().max().unwrap_or(0));
     max.saturating_sub(first)
@@ -239,10 +239,16 @@ fn long_four_publishers_at_1khz_for_30_s() {
     let report = load_run("load-long", 30.0);
     check_load(&report, true);
     // No trend after the warm-up: the last third's peak is not above the middle third's by more than 1 MiB.
+    assert!(rss_trend_kib(&report.rss_kib, report.secs) <= 1024, "RSS trend: {:?}", report.rss_kib);
+}
+
+/// The trend of RSS samples `(s, KiB)` over a run of `secs`: the last third's peak less the middle third's, KiB.
+pub(crate) fn rss_trend_kib(rss: &[(f64, u64)], secs: f64) -> i64 {
     let third = |k: f64| {
-        report.rss_kib.iter().filter(|(t, _)| *t >= k * 10.0 && *t < (k + 1.0) * 10.0).map(|r| r.1).max().unwrap_or(0)
+        let peak = rss.iter().filter(|(t, _)| *t >= k * secs / 3.0 && *t < (k + 1.0) * secs / 3.0).map(|r| r.1).max();
+        i64::try_from(peak.unwrap_or(0)).unwrap_or(i64::MAX)
     };
-    assert!(third(2.0) <= third(1.0) + 1024, "RSS trend: {:?}", report.rss_kib);
+    third(2.0) - third(1.0)
 }
 
 /// A simulated person (orr-sim, the paper's scene, realistic noise) who refers to each object in turn for 5 s,

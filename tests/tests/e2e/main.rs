@@ -3,6 +3,8 @@
 //! cargo with these tests (`orr_tests::daemon_bin`).
 
 mod bad_input;
+mod chaos;
+mod churn;
 mod cli;
 mod event_mode;
 mod faults;
