@@ -21,7 +21,8 @@
 //! - status counters never run backwards within one daemon's life (a sample's life is when it started,
 //!   `stamp_ns - uptime_ns`);
 //! - every recording left behind is readable (the last one, finished on SIGTERM, has its summary) or recoverable
-//!   (`orr-daemon recover` exits 0 and writes a finished file);
+//!   (`orr-daemon recover` exits 0 and writes a finished file); a daemon killed before it opened its recording
+//!   leaves none, and its log names none;
 //! - no process of the run ever exits by itself, no daemon log has a panic;
 //! - no iceoryx2 file created by a process of the run outlives it (after iceoryx2's dead-node cleanup, the
 //!   same call the daemon makes), and no service of the prefix is left.
@@ -419,6 +420,8 @@ struct RecordingCheck {
     messages: u64,
     first_tick_ns: Option<i64>,
     first_recognized_ns: Option<i64>,
+    /// Object ids named by referents and checked against the list in force.
+    named: u64,
     violations: Vec<String>,
 }
 
@@ -453,6 +456,7 @@ fn check_recording(path: &Path) -> Result<RecordingCheck, String> {
         messages: 0,
         first_tick_ns: None,
         first_recognized_ns: None,
+        named: 0,
         violations: Vec::new(),
     };
     let mut in_force: BTreeSet<u64> = BTreeSet::new();
@@ -472,6 +476,7 @@ fn check_recording(path: &Path) -> Result<RecordingCheck, String> {
                     check.first_recognized_ns = v["stamp_ns"].as_i64();
                 }
                 for key in ["object_id", "candidate_id", "runner_up_id"] {
+                    check.named += u64::from(v[key].is_u64());
                     if let Some(id) = v[key].as_u64().filter(|id| !in_force.contains(id)) {
                         check.violations.push(format!(
                             "{}: tick {} person {}: {key} {id} is not in the list in force {in_force:?}",
@@ -534,9 +539,18 @@ fn check_chaos(run: Run) {
     }
 
     // Recordings: readable or recoverable; the lists in force; the first tick of each life.
-    let (mut complete, mut recovered, mut messages) = (0, 0, 0u64);
+    let (mut complete, mut recovered, mut messages, mut named) = (0, 0, 0u64, 0u64);
     let mut checks = Vec::new();
+    let mut never_recorded = 0;
     for (n, life) in lives.iter().enumerate() {
+        // A daemon killed while it starts may die before it opens its recording: then there is none, and its log
+        // says so by not naming one.
+        let log = std::fs::read_to_string(&life.log).unwrap_or_default();
+        if !life.record.exists() && !log.contains("recording path=") {
+            never_recorded += 1;
+            checks.push(None);
+            continue;
+        }
         match check_recording(&life.record) {
             Ok(c) => {
                 if c.complete {
@@ -545,6 +559,7 @@ fn check_chaos(run: Run) {
                     recovered += 1;
                 }
                 messages += c.messages;
+                named += c.named;
                 problems.extend(c.violations.iter().take(5).cloned());
                 checks.push(Some(c));
             }
@@ -553,6 +568,9 @@ fn check_chaos(run: Run) {
                 checks.push(None);
             }
         }
+    }
+    if named == 0 {
+        problems.push("no referent in the recordings named an object: nothing was checked".to_owned());
     }
     if lives.last().is_some_and(|_| checks.last().and_then(Option::as_ref).is_none_or(|c| !c.complete)) {
         problems.push("the last life's recording, finished on SIGTERM, has no summary".to_owned());
@@ -664,7 +682,7 @@ fn check_chaos(run: Run) {
     let ms: Vec<f64> = back_secs.iter().map(|s| s * 1e3).collect();
     eprintln!(
         "chaos {secs:.0} s {again}: {} daemon lives; kills {:?}, stops {:?}; {} referents and {} status samples seen \
-         ({} lives in them); {files_while_running} iceoryx2 files of its processes before the end, none after; recordings {complete} finished + {recovered} recovered, {messages} messages; recognition \
+         ({} lives in them); {files_while_running} iceoryx2 files of its processes before the end, none after; recordings {complete} finished + {recovered} recovered ({never_recorded} lives killed before they opened one), {messages} messages ({named} object ids named, each in the list in force); recognition \
          back after {} restarts: min {:.0} / p50 {:.0} / p90 {:.0} / max {:.0} ms; not measured: {not_measured:?}",
         lives.len(),
         faults.kills,
