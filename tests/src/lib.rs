@@ -6,6 +6,7 @@
 //! `$ORR_DAEMON_BIN` runs another one (an installed binary) instead.
 
 pub mod fuzzing;
+pub mod isolation;
 
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, ExitStatus, Output, Stdio};
@@ -71,10 +72,16 @@ pub struct Daemon {
 impl Daemon {
     /// Starts `orr-daemon run --service-prefix PREFIX EXTRA...`, logging to `<log_dir>/<prefix>.log`.
     pub fn start(prefix: &str, extra: &[&str], log_dir: &Path) -> Self {
+        Self::start_with(Command::new(daemon_bin()), prefix, extra, log_dir)
+    }
+
+    /// As [`Daemon::start`], the daemon started by `command`, which runs [`daemon_bin`] with the arguments
+    /// appended to it (for instance `nsenter ... -- orr-daemon-e2e`, see [`isolation::Namespace::command`]).
+    pub fn start_with(mut command: Command, prefix: &str, extra: &[&str], log_dir: &Path) -> Self {
         std::fs::create_dir_all(log_dir).expect("log dir");
         let log = log_dir.join(format!("{prefix}.log"));
         let stderr = std::fs::File::create(&log).expect("log file");
-        let child = Command::new(daemon_bin())
+        let child = command
             .args(["run", "--service-prefix", prefix])
             .args(extra)
             .env("RUST_LOG", "info")
@@ -93,6 +100,22 @@ impl Daemon {
     /// Its process id.
     pub fn pid(&self) -> u32 {
         self.child.as_ref().expect("a running daemon").id()
+    }
+
+    /// Waits up to `timeout` for it to exit by itself; its exit status, or `None` if it still runs.
+    pub fn wait_exit(&mut self, timeout: Duration) -> Option<ExitStatus> {
+        let deadline = Instant::now() + timeout;
+        loop {
+            let child = self.child.as_mut()?;
+            if let Some(status) = child.try_wait().expect("waiting for the daemon") {
+                self.child = None;
+                return Some(status);
+            }
+            if Instant::now() > deadline {
+                return None;
+            }
+            std::thread::sleep(Duration::from_millis(20));
+        }
     }
 
     /// Whether it is still running.
@@ -357,8 +380,17 @@ impl PeerProcess {
     /// # Panics
     /// When it cannot be started or does not get ready within [`TIMEOUT`].
     pub fn start(bin: &Path, prefix: &str, node_name: &str, args: &[&str]) -> Self {
+        Self::start_with(Command::new(bin), prefix, node_name, args)
+    }
+
+    /// As [`PeerProcess::start`], the peer started by `command` (which runs the peer binary; the arguments are
+    /// appended).
+    ///
+    /// # Panics
+    /// As [`PeerProcess::start`].
+    pub fn start_with(mut command: Command, prefix: &str, node_name: &str, args: &[&str]) -> Self {
         use std::io::BufRead as _;
-        let mut child = Command::new(bin)
+        let mut child = command
             .args([prefix, node_name])
             .args(args)
             .stdout(Stdio::piped())

@@ -42,3 +42,4 @@ pub mod reconfigure;
 pub mod record;
 pub mod replay;
 pub mod service;
+pub mod shm;

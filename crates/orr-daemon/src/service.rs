@@ -85,12 +85,15 @@ pub struct RunOptions {
 /// an error.
 pub fn run(config: &Config, options: &RunOptions) -> anyhow::Result<()> {
     let services = Services::new(&config.daemon.service_prefix)?;
+    let pipeline = Pipeline::new(config).context("building the recogniser")?;
+    // Before anything is created: a full /dev/shm would otherwise end in a SIGBUS half-way through.
+    crate::shm::install_sigbus_guard().context("installing the SIGBUS handler")?;
+    crate::shm::check_room(std::path::Path::new(crate::shm::SHM_DIR), pipeline.recognizer().grid().cells())?;
     cleanup_dead_nodes();
     let node = NodeBuilder::new()
         .name(&NodeName::new("orr-daemon").context("node name")?)
         .create::<ipc::Service>()
-        .context("creating the iceoryx2 node")?;
-    let pipeline = Pipeline::new(config).context("building the recogniser")?;
+        .context("creating the iceoryx2 node (are /tmp/iceoryx2 and /dev/shm writable by this user?)")?;
     let ports = Ports::open(&node, &services, pipeline.recognizer().grid().cells())?;
     let recorder = match &config.daemon.record {
         Some(path) => Some(Recorder::create(path, config)?),
@@ -169,7 +172,7 @@ impl Ports {
     /// and makes the ports; `field_cells` is the length of a field sample.
     fn open(node: &Node<ipc::Service>, services: &Services, field_cells: usize) -> anyhow::Result<Self> {
         let OpenServices { cues, cues_event, objects, objects_event, referents, field, status } =
-            services.open(node)?;
+            services.open(node).map_err(crate::shm::explain_open_error)?;
         // A stalled or crashed subscriber must never block the daemon: the output services are opened with safe
         // overflow (the subscriber's oldest sample is replaced), and should a peer have created one without it,
         // `Services::open` fails instead; the publishers discard rather than retry on a full buffer besides.

@@ -91,9 +91,9 @@ pub use layout::{Constant, FieldLayout, TypeLayout, layout, layout_json};
 pub use object::{CapacityError, Object, ObjectList};
 pub use referent::{Referent, State, state_name};
 pub use services::{
-    CUES_SETTINGS, DEFAULT_PREFIX, EventSettings, FIELD_SETTINGS, INPUT_EVENT_SETTINGS, OBJECTS_SETTINGS, OpenError,
-    OpenErrorKind, OpenServices, PrefixError, PubSubSettings, REFERENTS_SETTINGS, SERVICE_SPECS, STATUS_SETTINGS,
-    ServiceSpec, Services,
+    CUES_SETTINGS, DEFAULT_PREFIX, EventSettings, FIELD_SETTINGS, INPUT_EVENT_SETTINGS, OBJECTS_SETTINGS, OpenCause,
+    OpenError, OpenErrorKind, OpenServices, PrefixError, PubSubSettings, REFERENTS_SETTINGS, SERVICE_SPECS,
+    STATUS_SETTINGS, ServiceSpec, Services,
 };
 pub use status::{RejectReason, Status};
 pub use wire::{WireBytes, WireField, bytes_of, from_bytes};
@@ -461,6 +461,9 @@ mod tests {
         let err = services.open(&node).unwrap_err();
         assert_eq!(err.service, "orr-msgs-unit-open-fails/status");
         assert!(matches!(err.kind, OpenErrorKind::PublishSubscribe(_)), "{err:?}");
-        assert!(err.to_string().contains("orr-msgs-unit-open-fails/status"), "{err}");
+        assert_eq!(err.cause(), OpenCause::Incompatible);
+        let message = err.to_string();
+        assert!(message.contains("orr-msgs-unit-open-fails/status"), "{message}");
+        assert!(message.contains("other settings or types") && message.contains("fix: stop the peer"), "{message}");
     }
 }

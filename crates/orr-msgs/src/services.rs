@@ -5,8 +5,10 @@ use core::fmt;
 
 use iceoryx2::node::Node;
 use iceoryx2::prelude::{ServiceName, ZeroCopySend};
-use iceoryx2::service::builder::event::EventOpenOrCreateError;
-use iceoryx2::service::builder::publish_subscribe::PublishSubscribeOpenOrCreateError;
+use iceoryx2::service::builder::event::{EventCreateError, EventOpenError, EventOpenOrCreateError};
+use iceoryx2::service::builder::publish_subscribe::{
+    PublishSubscribeCreateError, PublishSubscribeOpenError, PublishSubscribeOpenOrCreateError,
+};
 use iceoryx2::service::builder::{event, publish_subscribe};
 use iceoryx2::service::port_factory::{event as event_factory, publish_subscribe as pubsub_factory};
 use iceoryx2::service::service_name::ServiceNameError;
@@ -265,15 +267,110 @@ pub struct OpenServices<S: iceoryx2::service::Service> {
     pub status: pubsub_factory::PortFactory<S, Status, ()>,
 }
 
-/// Error: a service could not be opened, see [`Services::open`].
+/// Error: a service could not be opened, see [`Services::open`]. Its message names the service, the cause
+/// ([`OpenError::cause`]) with what iceoryx2 reported, and the fix ([`OpenError::fix`]).
 #[derive(Debug, thiserror::Error)]
-#[error("cannot open {service:?} (is another peer using other settings or types?): {kind}")]
+#[error("cannot open {service:?}: {cause} ({kind}); fix: {fix}", cause = self.cause().text(), fix = self.fix())]
 pub struct OpenError {
     /// The service's name (`" (event)"` appended for an event service).
     pub service: String,
-    /// What iceoryx2 reported.
-    #[source]
+    /// What iceoryx2 reported (in the message, so not a `source` too: it would be printed twice).
     pub kind: OpenErrorKind,
+}
+
+/// Why a service could not be opened, as far as iceoryx2's error tells.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum OpenCause {
+    /// The service's files exist but belong to another user: iceoryx2 0.10 makes them readable and writable
+    /// by their creator only.
+    OtherUser,
+    /// Another peer created the service with other settings or types (another `.vN`).
+    Incompatible,
+    /// The service was left half-created or damaged (a peer died while creating it), or is being removed.
+    Corrupted,
+    /// Anything else iceoryx2 reports as an internal failure: usually shared memory that cannot be created.
+    Internal,
+}
+
+impl OpenCause {
+    /// The cause in words.
+    #[must_use]
+    pub const fn text(self) -> &'static str {
+        match self {
+            Self::OtherUser => {
+                "insufficient permissions: the service exists but was created by another user (iceoryx2 makes a \
+                 service's files readable and writable by their creator only)"
+            }
+            Self::Incompatible => "another peer created it with other settings or types (another .vN)",
+            Self::Corrupted => {
+                "the service is half-created or damaged (a peer died while creating it) or is being removed"
+            }
+            Self::Internal => "iceoryx2 failed internally",
+        }
+    }
+}
+
+impl OpenError {
+    /// The cause of the failure.
+    #[must_use]
+    pub fn cause(&self) -> OpenCause {
+        use EventCreateError as EC;
+        use EventOpenError as EO;
+        use PublishSubscribeCreateError as PC;
+        use PublishSubscribeOpenError as PO;
+        match &self.kind {
+            OpenErrorKind::Name(_) => OpenCause::Incompatible,
+            OpenErrorKind::PublishSubscribe(e) => match e {
+                PublishSubscribeOpenOrCreateError::PublishSubscribeOpenError(PO::InsufficientPermissions)
+                | PublishSubscribeOpenOrCreateError::PublishSubscribeCreateError(PC::InsufficientPermissions) => {
+                    OpenCause::OtherUser
+                }
+                PublishSubscribeOpenOrCreateError::PublishSubscribeOpenError(
+                    PO::ServiceInCorruptedState | PO::HangsInCreation | PO::IsMarkedForDestruction,
+                )
+                | PublishSubscribeOpenOrCreateError::PublishSubscribeCreateError(
+                    PC::ServiceInCorruptedState | PC::HangsInCreation,
+                ) => OpenCause::Corrupted,
+                PublishSubscribeOpenOrCreateError::PublishSubscribeOpenError(PO::InternalFailure)
+                | PublishSubscribeOpenOrCreateError::PublishSubscribeCreateError(PC::InternalFailure) => {
+                    OpenCause::Internal
+                }
+                _ => OpenCause::Incompatible,
+            },
+            OpenErrorKind::Event(e) => match e {
+                EventOpenOrCreateError::EventOpenError(EO::InsufficientPermissions)
+                | EventOpenOrCreateError::EventCreateError(EC::InsufficientPermissions) => OpenCause::OtherUser,
+                EventOpenOrCreateError::EventOpenError(EO::ServiceInCorruptedState | EO::HangsInCreation)
+                | EventOpenOrCreateError::EventCreateError(EC::ServiceInCorruptedState) => OpenCause::Corrupted,
+                EventOpenOrCreateError::EventOpenError(EO::InternalFailure)
+                | EventOpenOrCreateError::EventCreateError(EC::InternalFailure) => OpenCause::Internal,
+                _ => OpenCause::Incompatible,
+            },
+        }
+    }
+
+    /// What to do about it.
+    #[must_use]
+    pub fn fix(&self) -> &'static str {
+        match self.cause() {
+            OpenCause::OtherUser => {
+                "run the daemon and every peer as the same user (docs/SERVICE.md, \"Who may talk to the daemon\"); \
+                 stop the other user's processes on this prefix and remove what they left (as that user or root, \
+                 while no peer runs), or use another --service-prefix"
+            }
+            OpenCause::Incompatible => {
+                "stop the peer that created it, make it use the settings and types of docs/MESSAGES.md, and restart"
+            }
+            OpenCause::Corrupted => {
+                "restart: the dead-node cleanup at start removes what dead peers left; if it stays, stop every peer \
+                 on this prefix first"
+            }
+            OpenCause::Internal => {
+                "check that /dev/shm and /tmp/iceoryx2 exist, are writable and have room (df /dev/shm)"
+            }
+        }
+    }
 }
 
 /// What went wrong in an [`OpenError`].

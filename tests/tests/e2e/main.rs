@@ -9,9 +9,11 @@ mod faults;
 mod fuzz_regressions;
 mod live;
 mod load;
+mod permissions;
 mod python;
 mod recognition;
 mod recording;
+mod shm;
 
 use orr_msgs::{Object, ObjectList};
 

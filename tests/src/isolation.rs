@@ -1,0 +1,183 @@
+//! Isolation for the tests that need root: system users created and removed by the test, and a private mount
+//! namespace with its own `/dev/shm` and `/tmp` (tmpfs), so that a full shared memory or another user's
+//! services touch nothing else on the machine.
+//!
+//! A [`Namespace`] is held by a `sleep` process started under `unshare --mount`; every process of the test
+//! enters it with `nsenter --mount` (as a given user with `--setuid`/`--setgid`). When the holder and the
+//! processes in it are gone, the namespace and its tmpfs go with them: no shared-memory file outlives a test.
+
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+use std::time::Duration;
+
+/// The programs these tests run.
+pub const TOOLS: [&str; 5] = ["useradd", "userdel", "unshare", "nsenter", "mount"];
+
+/// Whether a test that needs root and [`TOOLS`] can run. Without them it prints why it is skipped and returns
+/// `false`.
+///
+/// # Panics
+/// Instead of skipping when `CI=true`, so that CI cannot pass without running it.
+pub fn root_or_skip(test: &str) -> bool {
+    // SAFETY: geteuid cannot fail.
+    let root = unsafe { libc::geteuid() } == 0;
+    let missing: Vec<&str> = TOOLS.iter().copied().filter(|tool| !on_path(tool)).collect();
+    if root && missing.is_empty() {
+        return true;
+    }
+    let reason = format!(
+        "{test} needs root (to create users, a mount namespace and tmpfs mounts; running as uid {}) and {}",
+        // SAFETY: as above.
+        unsafe { libc::geteuid() },
+        if missing.is_empty() { "has its tools".to_owned() } else { format!("lacks {}", missing.join(", ")) }
+    );
+    if std::env::var_os("CI").is_some_and(|v| v == "true") {
+        panic!("CI=true but {reason}");
+    }
+    println!("skipped: {reason}");
+    false
+}
+
+fn on_path(tool: &str) -> bool {
+    std::env::var_os("PATH")
+        .into_iter()
+        .flat_map(|p| std::env::split_paths(&p).collect::<Vec<_>>())
+        .chain([PathBuf::from("/usr/sbin"), PathBuf::from("/sbin")])
+        .any(|dir| dir.join(tool).is_file())
+}
+
+/// A system user (with a group of its own, or in another user's group) created for one test and removed on
+/// drop.
+#[derive(Debug)]
+pub struct TestUser {
+    /// Its name.
+    pub name: String,
+    /// Its user id.
+    pub uid: u32,
+    /// Its primary group id.
+    pub gid: u32,
+}
+
+impl TestUser {
+    /// `useradd --system` a user `orrt<pid><tag>` with a group of its own, or with `group` (a group name) as its
+    /// primary group.
+    ///
+    /// # Panics
+    /// When useradd fails (after retries: useradd of parallel tests contend for /etc/passwd's lock).
+    pub fn create(tag: &str, group: Option<&str>) -> Self {
+        let name = format!("orrt{}{tag}", std::process::id() % 1_000_000);
+        let _ = Command::new("userdel").arg(&name).output();
+        let mut args = vec!["--system", "--no-create-home", "--shell", "/usr/sbin/nologin"];
+        match group {
+            Some(group) => args.extend(["--gid", group]),
+            None => args.push("--user-group"),
+        }
+        let mut last = String::new();
+        for _ in 0..20 {
+            let out = Command::new("useradd").args(&args).arg(&name).output().expect("running useradd");
+            if out.status.success() {
+                let id = |flag: &str| -> u32 {
+                    let out = Command::new("id").args([flag, &name]).output().expect("running id");
+                    String::from_utf8_lossy(&out.stdout).trim().parse().expect("a numeric id")
+                };
+                return Self { uid: id("-u"), gid: id("-g"), name };
+            }
+            last = String::from_utf8_lossy(&out.stderr).into_owned();
+            std::thread::sleep(Duration::from_millis(200));
+        }
+        panic!("useradd {name} failed: {last}");
+    }
+}
+
+impl Drop for TestUser {
+    fn drop(&mut self) {
+        for _ in 0..20 {
+            match Command::new("userdel").arg(&self.name).output() {
+                // 6: no such user (already gone).
+                Ok(out) if out.status.success() || out.status.code() == Some(6) => break,
+                _ => std::thread::sleep(Duration::from_millis(200)),
+            }
+        }
+        // A user group of the same name is removed with the user; a leftover one is removed here.
+        let _ = Command::new("groupdel").arg(&self.name).output();
+    }
+}
+
+/// A private mount namespace with a tmpfs on `/dev/shm` (of a given size) and on `/tmp`, held by a `sleep`
+/// process; killed and waited for on drop.
+#[derive(Debug)]
+pub struct Namespace {
+    holder: Child,
+}
+
+impl Namespace {
+    /// Starts the holder: `/dev/shm` a tmpfs of `shm_size` (`mount -o size=...`: `64k`, `16m`), `/tmp` a fresh
+    /// tmpfs, then `setup` (shell commands, run as root inside, e.g. creating `/tmp/iceoryx2`).
+    ///
+    /// # Panics
+    /// When the namespace cannot be made.
+    pub fn new(shm_size: &str, setup: &str) -> Self {
+        use std::io::BufRead as _;
+        let script = format!(
+            "set -e; mount -t tmpfs -o size={shm_size},mode=1777 orr-test-shm /dev/shm; \
+             mount -t tmpfs -o mode=1777 orr-test-tmp /tmp; {setup}; echo ready; exec sleep 3600"
+        );
+        let mut holder = Command::new("unshare")
+            .args(["--mount", "--propagation", "private", "--", "sh", "-c", &script])
+            .stdout(Stdio::piped())
+            .stderr(Stdio::inherit())
+            .spawn()
+            .expect("running unshare");
+        let mut line = String::new();
+        let _ = std::io::BufReader::new(holder.stdout.take().expect("stdout")).read_line(&mut line);
+        if line.trim() != "ready" {
+            let _ = holder.kill();
+            let status = holder.wait();
+            panic!("the test namespace was not set up ({status:?}): {script}");
+        }
+        Self { holder }
+    }
+
+    /// `program` run inside the namespace, as `user` if given (else as root): `nsenter --mount=... [--setuid U
+    /// --setgid G] -- program`. Paths must be absolute (entering the namespace changes to its root).
+    #[must_use]
+    pub fn command(&self, program: &Path, user: Option<&TestUser>) -> Command {
+        let mut command = Command::new("nsenter");
+        command.arg(format!("--mount=/proc/{}/ns/mnt", self.holder.id()));
+        if let Some(user) = user {
+            command.args(["--setuid", &user.uid.to_string(), "--setgid", &user.gid.to_string()]);
+        }
+        command.arg("--").arg(program);
+        command
+    }
+
+    /// A path inside the namespace, as seen from outside (`/proc/<holder>/root/...`).
+    #[must_use]
+    pub fn path(&self, inside: &str) -> PathBuf {
+        PathBuf::from(format!("/proc/{}/root", self.holder.id())).join(inside.trim_start_matches('/'))
+    }
+
+    /// The regular files in a folder inside the namespace: `(name, owner uid, size in bytes)`.
+    #[must_use]
+    pub fn files(&self, inside: &str) -> Vec<(String, u32, u64)> {
+        use std::os::unix::fs::MetadataExt as _;
+        let mut files: Vec<(String, u32, u64)> = std::fs::read_dir(self.path(inside))
+            .into_iter()
+            .flatten()
+            .flatten()
+            .filter_map(|e| {
+                let m = e.metadata().ok()?;
+                m.is_file().then(|| (e.file_name().to_string_lossy().into_owned(), m.uid(), m.len()))
+            })
+            .collect();
+        files.sort();
+        files
+    }
+}
+
+impl Drop for Namespace {
+    fn drop(&mut self) {
+        let _ = self.holder.kill();
+        let _ = self.holder.wait();
+    }
+}
