@@ -13,10 +13,10 @@ use std::os::unix::ffi::OsStrExt as _;
 use std::os::unix::fs::MetadataExt as _;
 use std::path::{Path, PathBuf};
 
+use orr_msgs::{CUES_SETTINGS, OBJECTS_SETTINGS, OpenCause, OpenError, STATUS_SETTINGS, Status};
 use orr_msgs::{
     FIELD_SETTINGS, FieldInfo, MAX_PUBLISHERS, MAX_SUBSCRIBERS, PubSubSettings, REFERENTS_SETTINGS, Referent,
 };
-use orr_msgs::{OpenCause, OpenError, STATUS_SETTINGS, Status};
 
 /// Where POSIX shared memory lives on Linux, which iceoryx2's segments use.
 pub const SHM_DIR: &str = "/dev/shm";
@@ -30,11 +30,14 @@ const PUBLISHER_MAX_LOANED_SAMPLES: usize = 2;
 const CHUNK_OVERHEAD_BYTES: usize = 64;
 /// A tmpfs page.
 const PAGE_BYTES: u64 = 4096;
-/// The management segments of the daemon's services (five publish-subscribe and two event services: one
-/// dynamic config each, and the listeners' event segments) and of the connections to every port a peer can
-/// attach (up to `MAX_PUBLISHERS` per input, `MAX_SUBSCRIBERS` per output), two pages each at most (measured:
-/// 5575 to 6215 bytes for a dynamic config, 2103 for an event segment).
-const MANAGEMENT_BYTES: u64 = (7 + 2 + 2 * MAX_PUBLISHERS as u64 + 3 * MAX_SUBSCRIBERS as u64) * 2 * PAGE_BYTES;
+/// The management segments of the daemon's services: five publish-subscribe and two event services with a
+/// dynamic config each (measured: 5575 to 6215 bytes) and the two listeners' event segments (2103 bytes); two
+/// pages each at most.
+const MANAGEMENT_BYTES: u64 = (7 + 2) * 2 * PAGE_BYTES;
+/// Bytes per slot of a connection's queue (measured: 2350 bytes for a subscriber buffer of 64, 8494 for 256:
+/// 32 bytes per slot and about 300 more).
+const CONNECTION_SLOT_BYTES: usize = 32;
+const CONNECTION_FIXED_BYTES: usize = 512;
 
 fn pages(bytes: usize) -> u64 {
     (bytes as u64).div_ceil(PAGE_BYTES) * PAGE_BYTES
@@ -49,17 +52,34 @@ fn publisher_segment_bytes(settings: &PubSubSettings, sample_bytes: usize) -> u6
     pages(samples * (sample_bytes + CHUNK_OVERHEAD_BYTES)) + PAGE_BYTES
 }
 
+/// The connection between one publisher and one subscriber of a service: a queue of the subscriber's buffer and
+/// borrowed samples.
+fn connection_bytes(settings: &PubSubSettings) -> u64 {
+    pages(
+        CONNECTION_SLOT_BYTES * (settings.subscriber_max_buffer_size + SUBSCRIBER_MAX_BORROWED_SAMPLES)
+            + CONNECTION_FIXED_BYTES,
+    )
+}
+
 /// The most shared memory the daemon's own segments can take up in `/dev/shm` with a field of `field_cells`
 /// cells, every port of the contract connected and every page written: its three publishers' data segments
-/// (referents, field, status) and the management segments. An upper bound, so that once it is free no write of
-/// the daemon can hit a full tmpfs (the peers' segments come on top; they are theirs).
+/// (referents, field, status), the management segments, and the connections of its ports to as many peers as
+/// the contract allows (`MAX_PUBLISHERS` per input, `MAX_SUBSCRIBERS` per output). An upper bound, so that once
+/// it is free no write of the daemon can hit a full tmpfs (the peers' data segments come on top; they are
+/// theirs).
 #[must_use]
 pub fn required_bytes(field_cells: usize) -> u64 {
     let field_sample = field_cells * size_of::<f32>() + size_of::<FieldInfo>();
+    let (publishers, subscribers) = (MAX_PUBLISHERS as u64, MAX_SUBSCRIBERS as u64);
     publisher_segment_bytes(&REFERENTS_SETTINGS, size_of::<Referent>())
         + publisher_segment_bytes(&FIELD_SETTINGS, field_sample)
         + publisher_segment_bytes(&STATUS_SETTINGS, size_of::<Status>())
         + MANAGEMENT_BYTES
+        + publishers * (connection_bytes(&CUES_SETTINGS) + connection_bytes(&OBJECTS_SETTINGS))
+        + subscribers
+            * (connection_bytes(&REFERENTS_SETTINGS)
+                + connection_bytes(&FIELD_SETTINGS)
+                + connection_bytes(&STATUS_SETTINGS))
 }
 
 /// Error: shared memory the daemon cannot start with.
@@ -202,6 +222,8 @@ mod tests {
         // (Less one page: the small field's segment is rounded up to whole pages.)
         assert!(large - small >= 67 * 79_200 * 4 - PAGE_BYTES, "{small} -> {large}");
         assert!(small >= 67 * 800 * 4 + MANAGEMENT_BYTES, "{small}");
+        // A cue connection (buffer 256) takes three pages (measured 8494 bytes).
+        assert_eq!(connection_bytes(&CUES_SETTINGS), 3 * PAGE_BYTES);
         assert!(small > MANAGEMENT_BYTES);
     }
 
