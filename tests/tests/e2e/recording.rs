@@ -4,7 +4,7 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use base64::Engine as _;
-use orr_msgs::{Cue, MODALITY_POINTING, STATE_RECOGNIZED};
+use orr_msgs::{Cue, MODALITY_POINTING, Referent, STATE_RECOGNIZED, from_bytes};
 use orr_tests::{Daemon, Peer, TIMEOUT, count_nodes, now_ns, run_cli, unique_prefix};
 use serde_json::Value;
 
@@ -84,6 +84,7 @@ fn sigterm_leaves_a_valid_mcap_file() {
     assert!(summary.metadata_indexes.iter().any(|m| m.name == "orr-daemon"), "the config is recorded");
 
     let mut grids = 0;
+    let mut referents = 0;
     let mut rejected_cues = 0;
     for message in mcap::MessageStream::new(&buf).expect("messages") {
         let message = message.expect("a whole message");
@@ -116,6 +117,18 @@ fn sigterm_leaves_a_valid_mcap_file() {
                     }
                 }
             }
+            "/orr/referents" => {
+                // The JSON says what the raw bytes say, the clarification included.
+                referents += 1;
+                let raw =
+                    base64::engine::general_purpose::STANDARD.decode(v["raw"].as_str().expect("raw")).expect("base64");
+                let r: Referent = from_bytes(&raw).expect("a whole orr::Referent");
+                assert_eq!(v["person_id"], r.person_id);
+                assert_eq!(v["state"], r.state_name().expect("a known state"));
+                assert_eq!(v["object_id"], serde_json::json!(r.object()));
+                assert_eq!(v["runner_up_id"], serde_json::json!(r.runner_up()));
+                assert_eq!(v["clarify"], r.clarify_pair().is_some(), "{v}");
+            }
             "/orr/cues" if v["accepted"] == false => {
                 rejected_cues += 1;
                 assert_eq!(v["reason"], "unknown_modality");
@@ -124,6 +137,7 @@ fn sigterm_leaves_a_valid_mcap_file() {
         }
     }
     assert_eq!(grids, counts["/orr/field"]);
+    assert_eq!(referents, counts["/orr/referents"]);
     assert_eq!(rejected_cues, 1);
 }
 

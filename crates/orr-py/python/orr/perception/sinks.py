@@ -66,7 +66,7 @@ class RecognizerSink:
     """Feeds an in-process ``orr.Recognizer`` that ticks at its ``dt_secs`` on the source's clock."""
 
     def __init__(self, config: Optional[orr.RecognizerConfig] = None) -> None:
-        self.recognizer = orr.Recognizer(config or orr.RecognizerConfig.paper())
+        self.recognizer = orr.Recognizer(config or orr.RecognizerConfig())
         self._dt_ns = round(self.recognizer.config.dt * 1e9)
         self._t0_ns: Optional[int] = None
         self.sent = 0
