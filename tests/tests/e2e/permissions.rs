@@ -13,7 +13,7 @@ use crate::tmp_dir;
 
 /// The daemon runs as one user in a namespace prepared by `setup` (given the daemon user's name); its user's
 /// peer talks to it; a user of another group and, when `group_member` is asked for, a user in the daemon's group
-/// are refused. Returns the refusals' error lines.
+/// are refused; root's peer is not heard. Returns the refusals' error lines.
 fn only_the_daemons_user_talks(test: &str, setup: impl Fn(&TestUser) -> String, group_member: bool) -> Vec<String> {
     let daemon_user = TestUser::create(&format!("{test}d"), None);
     let other = TestUser::create(&format!("{test}o"), None);
@@ -37,6 +37,11 @@ fn only_the_daemons_user_talks(test: &str, setup: impl Fn(&TestUser) -> String, 
         assert!(out.contains_key("error:") && !out.contains_key("sent"), "{}: {out:?}", user.name);
         refusals.push(out["error:"].clone());
     }
+    // Root opens the services (it reads every file) and sends, but its ports' segments are root's 0600, which
+    // the daemon cannot map: none of its cues arrives and no referent reaches it (silently, on both sides).
+    let (code, out) = run_peer(&ns, None, &prefix, "root", &["talk", "2", "0.5", "0.5"]);
+    assert_eq!(code, Some(0), "{out:?}");
+    assert_eq!((out["referents"].as_str(), out["recognized"].as_str()), ("0", "none"), "{out:?}");
     // The daemon heard exactly the cues of its own user (the status goes out once a second; history 1).
     std::thread::sleep(Duration::from_millis(1500));
     let (code, out) = run_peer(&ns, Some(&daemon_user), &prefix, "status", &["status"]);
