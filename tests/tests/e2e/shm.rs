@@ -1,7 +1,7 @@
-//! Shared-memory faults with real processes: a full `/dev/shm` (a small tmpfs in a private mount namespace), a
-//! service of the same name left by another user, a SIGBUS, and peers that die holding loans. The first three
-//! need root (users, namespaces, tmpfs mounts; see `orr_tests::isolation`): they skip without it, and fail under
-//! `CI=true`.
+//! Shared-memory faults with real processes: a full `/dev/shm` (a small tmpfs in a private mount namespace) at
+//! start and while running, a service of the same name left by another user, and peers that die holding loans.
+//! The first three need root (users, namespaces, tmpfs mounts; see `orr_tests::isolation`): they skip without it,
+//! and fail under `CI=true`.
 
 use std::collections::HashMap;
 use std::time::Duration;
@@ -74,25 +74,38 @@ fn a_full_dev_shm_is_refused_before_anything_is_created() {
 }
 
 #[test]
-fn a_sigbus_ends_the_daemon_with_a_message_and_exit_1() {
-    if !root_or_skip("a_sigbus_ends_the_daemon_with_a_message_and_exit_1") {
+fn a_dev_shm_that_fills_while_running_ends_the_daemon_with_a_message_and_exit_1() {
+    if !root_or_skip("a_dev_shm_that_fills_while_running_ends_the_daemon_with_a_message_and_exit_1") {
         return;
     }
-    // The fault itself (a full tmpfs under a page the daemon writes for the first time) cannot be timed, so the
-    // signal is sent: the handler is what turns it into a message and exit code 1 for Restart=on-failure.
-    let prefix = unique_prefix("sigbus");
-    let ns = Namespace::new("16m", "true");
+    let prefix = unique_prefix("shm-fills");
+    let ns = Namespace::new("8m", "true");
     let mut daemon = Daemon::start_with(ns.command(&daemon_bin(), None), &prefix, &[], &tmp_dir());
     wait_running(&mut daemon);
-    let pid = libc::pid_t::try_from(daemon.pid()).expect("pid");
-    // SAFETY: kill(2) on our own child.
-    assert_eq!(unsafe { libc::kill(pid, libc::SIGBUS) }, 0);
-    let status = daemon.wait_exit(TIMEOUT).expect("the daemon exits");
+    // A reader that never reads (it keeps up to 64 referents, so the daemon's publisher must write samples in
+    // pages it has not touched yet) and a person tracked, so that a referent goes out every tick.
+    let mut stall = PeerProcess::start_with(ns.command(&peer_bin(), None), &prefix, "stall", &["stall"]);
+    let mut driver =
+        PeerProcess::start_with(ns.command(&peer_bin(), None), &prefix, "drv", &["cues", "20", "1", "1", "1.0", "0.5"]);
+    // Another program fills /dev/shm (dd ends with ENOSPC).
+    let filler = "/dev/shm/orr-test-filler";
+    let _ = ns
+        .command(std::path::Path::new("/bin/dd"), None)
+        .args(["if=/dev/zero", &format!("of={filler}"), "bs=4k"])
+        .output();
+    let free = orr_daemon::shm::free_bytes(&ns.path("/dev/shm")).expect("statvfs");
+    assert_eq!(free, 0, "the filler left {free} bytes");
+    // Before this issue: killed by SIGBUS. Now a message and exit code 1, for Restart=on-failure.
+    let status = daemon.wait_exit(TIMEOUT).expect("the daemon ends once it writes to a page the tmpfs cannot back");
     let log = daemon.log_text();
     assert_eq!(status.code(), Some(1), "{status}\n{log}");
     assert!(log.contains("orr-daemon: SIGBUS: a write to memory-mapped shared memory failed"), "{log}");
     assert!(log.contains("Fix: free or enlarge /dev/shm"), "{log}");
-    // A restart removes what the dead daemon left and runs.
+    assert!(!log.contains("panicked"), "{log}");
+    stall.kill();
+    driver.kill();
+    // Room again: the restarted daemon removes what the dead one left and recognises.
+    std::fs::remove_file(ns.path(filler)).expect("removing the filler");
     let mut daemon = Daemon::start_with(ns.command(&daemon_bin(), None), &prefix, &[], &tmp_dir());
     wait_running(&mut daemon);
     let (code, out) = run_peer(&ns, None, &prefix, "talker", &["talk", "10", "0.5", "0.5"]);
