@@ -52,15 +52,17 @@ export ORR_PYTHON="$root/.venv/bin/python"
 # The Python end-to-end tests in tests/ fail instead of skipping when the venv or the wheel is missing.
 export ORR_REQUIRE_PYTHON=1
 
-step "cargo build -p orr-daemon --bins (the Python, ROS and bench tests start target/debug/orr-daemon)"
-cargo build -p orr-daemon --bins
+# The builds and tests select the same packages (the workspace without orr-py), so cargo unifies their features
+# the same way and each dependency is compiled once; a `-p` build of one package would compile many again.
+step "cargo build --workspace --exclude orr-py --bins (the Python, ROS and bench tests start target/debug/orr-daemon)"
+cargo build --workspace --exclude orr-py --bins
 
 step "cargo test --workspace --exclude orr-py"
 cargo test --workspace --exclude orr-py
 
 if [ -f benches/Cargo.toml ] && grep -q '^\[\[bench\]\]' benches/Cargo.toml; then
-    step "cargo test -p orr-benches --benches (each bench once, as a smoke test)"
-    cargo test -p orr-benches --benches
+    step "cargo test --workspace --exclude orr-py --benches (each bench once, as a smoke test)"
+    cargo test --workspace --exclude orr-py --benches
 fi
 
 step "Python tests and stub check (scripts/py-test.sh; the package was built above)"
