@@ -65,6 +65,7 @@ def main(path):
         "types": [describe(t) for t in [m.Cue, m.Object, m.ObjectList, m.Referent, m.FieldInfo, m.Status]],
         "constants": {k: v for k, v in vars(m).items() if k.isupper() and type(v) is int},
         "reject_reasons": [{"value": int(r), "name": r.reason_name} for r in m.RejectReason],
+        "recording_states": [{"value": int(r), "name": r.state_name} for r in m.RecordingState],
         "services": services,
     }))
 

@@ -58,6 +58,38 @@ pub fn run_cli(args: &[&str]) -> Output {
     Command::new(daemon_bin()).args(args).output().expect("running orr-daemon")
 }
 
+/// How [`Daemon::start_with`] starts the daemon beyond its arguments.
+#[derive(Debug, Default, Clone)]
+pub struct Launch {
+    /// A program (and its arguments) that runs the daemon binary, which it gets as its next argument and must
+    /// `exec` (so that the process is the daemon): `setpriv ...`.
+    pub wrapper: Vec<String>,
+    /// Environment variables added to the daemon's (`LD_PRELOAD`, `FAKETIME`, ...).
+    pub env: Vec<(String, String)>,
+}
+
+/// Whether a test must fail rather than skip when something it needs is missing: under `CI=true`, or with
+/// `ORR_REQUIRE_<WHAT>=1`.
+pub fn required(what: &str) -> bool {
+    std::env::var("CI").is_ok_and(|v| v == "true" || v == "1")
+        || std::env::var(format!("ORR_REQUIRE_{what}")).is_ok_and(|v| v == "1")
+}
+
+/// `Some(value)`, or, when `found` is `Err(reason)`, `None` after printing that the test is skipped.
+///
+/// # Panics
+/// Instead of skipping when [`required`]`(what)`.
+pub fn or_skip<T>(what: &str, found: Result<T, String>) -> Option<T> {
+    match found {
+        Ok(v) => Some(v),
+        Err(reason) if required(what) => panic!("CI=true or ORR_REQUIRE_{what}=1, but {reason}"),
+        Err(reason) => {
+            println!("skipped: {reason} (CI=true or ORR_REQUIRE_{what}=1 makes this a failure)");
+            None
+        }
+    }
+}
+
 /// A running daemon; SIGTERMed and waited for on drop.
 #[derive(Debug)]
 pub struct Daemon {
@@ -71,13 +103,27 @@ pub struct Daemon {
 impl Daemon {
     /// Starts `orr-daemon run --service-prefix PREFIX EXTRA...`, logging to `<log_dir>/<prefix>.log`.
     pub fn start(prefix: &str, extra: &[&str], log_dir: &Path) -> Self {
+        Self::start_with(prefix, extra, log_dir, &Launch::default())
+    }
+
+    /// As [`Daemon::start`], through `launch`'s wrapper program and with its environment.
+    pub fn start_with(prefix: &str, extra: &[&str], log_dir: &Path, launch: &Launch) -> Self {
         std::fs::create_dir_all(log_dir).expect("log dir");
         let log = log_dir.join(format!("{prefix}.log"));
         let stderr = std::fs::File::create(&log).expect("log file");
-        let child = Command::new(daemon_bin())
+        let mut command = match launch.wrapper.split_first() {
+            Some((program, args)) => {
+                let mut c = Command::new(program);
+                c.args(args).arg(daemon_bin());
+                c
+            }
+            None => Command::new(daemon_bin()),
+        };
+        let child = command
             .args(["run", "--service-prefix", prefix])
             .args(extra)
             .env("RUST_LOG", "info")
+            .envs(launch.env.iter().map(|(k, v)| (k.as_str(), v.as_str())))
             .stdout(Stdio::null())
             .stderr(stderr)
             .spawn()

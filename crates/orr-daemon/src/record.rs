@@ -1,17 +1,19 @@
 //! Recording to MCAP (zstd chunks): every input with the time it was received and its outcome, a marker per
 //! tick (its time and how many inputs came before it), every referent, the status, the field as
 //! `foxglove.Grid` and the scene as `foxglove.SceneUpdate`. The effective config is a metadata record, so
-//! `orr-daemon replay` can rebuild the recogniser; size- or time-based rotation starts numbered files.
+//! `orr-daemon replay` can rebuild the recogniser; size- or time-based rotation starts numbered files. A write
+//! fault (a full disk, the file deleted, an unwritable directory) stops the recording, never the daemon, and
+//! the next segment starts when the fault is gone ([`Recorder`]).
 
 use std::collections::BTreeMap;
 use std::fs::File;
 use std::io::BufWriter;
 use std::path::{Path, PathBuf};
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 use base64::Engine as _;
 use base64::engine::general_purpose::STANDARD as BASE64;
-use orr_msgs::{Cue, ObjectList, Referent, RejectReason, Status, bytes_of};
+use orr_msgs::{Cue, ObjectList, RecordingState, Referent, RejectReason, Status, bytes_of};
 use serde_json::{Value, json};
 
 use crate::config::Config;
@@ -45,7 +47,19 @@ const CONFIG_SCHEMA: &str = r#"{"title": "orr.ConfigChange", "type": "object", "
 pub(crate) const STATUS_SCHEMA: &str =
     r#"{"title": "orr.Status", "type": "object", "description": "orr::Status.v3 counters as JSON"}"#;
 
-/// Opens and rotates recording files and writes the records.
+/// How often a stopped recording tries to start its next segment.
+pub const RESUME_PERIOD: Duration = Duration::from_secs(2);
+
+/// The free space (`statvfs`, for unprivileged users) the directory of a recording stopped by a full disk must
+/// have before the next segment starts: a segment's first chunks fit, so the recording does not stop again at
+/// once, and the log does not fill with stops and starts on a disk that is still nearly full.
+pub const RESUME_MIN_FREE_BYTES: u64 = 1 << 20;
+
+/// Opens and rotates recording files and writes the records. A write fault (a full disk, the file deleted
+/// under the daemon, a permission or I/O error) never reaches the caller: it stops the recording, which
+/// [`Recorder::state`] names and the log says once; the file keeps what was written up to its last whole
+/// chunk (`orr-daemon recover` finishes it), and [`Recorder::flush_and_rotate`] starts the next segment once
+/// the fault is gone.
 pub struct Recorder {
     base: PathBuf,
     config: Config,
@@ -54,6 +68,18 @@ pub struct Recorder {
     segment: u32,
     file: Option<Segment>,
     seq: u64,
+    state: RecordingState,
+    stopped: Option<Stopped>,
+    /// Whether segment number `segment` was opened (else its number is still free for the next try).
+    segment_opened: bool,
+}
+
+/// Since when the recording is stopped, and how many records were not written since.
+#[derive(Debug, Clone, Copy)]
+struct Stopped {
+    at: Instant,
+    last_try: Instant,
+    lost: u64,
 }
 
 struct Segment {
@@ -62,12 +88,50 @@ struct Segment {
     channels: BTreeMap<&'static str, u16>,
     sequence: u32,
     opened: Instant,
+    /// The file's device and inode, to notice it being deleted or replaced under the daemon.
+    identity: (u64, u64),
 }
 
 impl std::fmt::Debug for Recorder {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("Recorder").field("base", &self.base).field("segment", &self.segment).finish_non_exhaustive()
+        f.debug_struct("Recorder")
+            .field("base", &self.base)
+            .field("segment", &self.segment)
+            .field("state", &self.state)
+            .finish_non_exhaustive()
     }
+}
+
+/// The state a write error stops the recording in: a full disk (`ENOSPC`, `EDQUOT`), or any other error.
+fn fault_state(e: &anyhow::Error) -> RecordingState {
+    let full = e.chain().any(|cause| {
+        let io = cause.downcast_ref::<std::io::Error>().or_else(|| match cause.downcast_ref::<mcap::McapError>() {
+            Some(mcap::McapError::Io(io)) => Some(io),
+            _ => None,
+        });
+        io.and_then(std::io::Error::raw_os_error).is_some_and(|code| code == libc::ENOSPC || code == libc::EDQUOT)
+    });
+    if full { RecordingState::DiskFull } else { RecordingState::WriteError }
+}
+
+/// Free bytes for unprivileged users in the file system holding `dir`, if `statvfs` can tell.
+fn free_bytes(dir: &Path) -> Option<u64> {
+    use std::os::unix::ffi::OsStrExt as _;
+    let c_path = std::ffi::CString::new(dir.as_os_str().as_bytes()).ok()?;
+    // SAFETY: an all-zero `statvfs` is a valid value of this plain C struct.
+    let mut st: libc::statvfs = unsafe { std::mem::zeroed() };
+    // SAFETY: a NUL-terminated path and a pointer to a `statvfs` that lives across the call.
+    let rc = unsafe { libc::statvfs(c_path.as_ptr(), &raw mut st) };
+    // The field types differ between targets (u32 on some 32-bit ones).
+    #[allow(clippy::useless_conversion)]
+    let (blocks, block_size) = (u64::from(st.f_bavail), u64::from(st.f_frsize));
+    (rc == 0).then(|| blocks.saturating_mul(block_size))
+}
+
+/// The device and inode of a file.
+fn identity(m: &std::fs::Metadata) -> (u64, u64) {
+    use std::os::unix::fs::MetadataExt as _;
+    (m.dev(), m.ino())
 }
 
 /// The path of segment `n` of a recording at `base`: `base` itself for 0, `<stem>-<n:03>.<ext>` after.
@@ -122,14 +186,19 @@ pub fn status_json(s: &Status) -> Value {
         "accepted_objects": s.accepted_objects, "rejected_total": s.rejected_total, "rejected_by_reason": by_reason,
         "referents_published": s.referents_published, "fields_published": s.fields_published, "ticks": s.ticks,
         "tick_overruns": s.tick_overruns, "live_dropped": s.live_dropped,
+        "recording_state": s.recording().map_or("unknown", RecordingState::name),
+        "recording_segment": s.recording_segment,
     })
 }
 
 impl Recorder {
-    /// Starts recording at `base` (segment 0), creating its directory if needed.
+    /// Starts recording at `base` (segment 0), creating its directory if needed. A disk already full at the
+    /// start does not stop the daemon: the recording starts stopped (`stopped: disk full`) and begins when
+    /// space returns.
     ///
     /// # Errors
-    /// When the file cannot be created or written.
+    /// When the file cannot be created or written for another reason (a bad path, no permission): a
+    /// configuration error, reported before the service starts.
     pub fn create(base: &Path, config: &Config) -> anyhow::Result<Self> {
         let mut r = Self {
             base: base.to_path_buf(),
@@ -139,14 +208,32 @@ impl Recorder {
             segment: 0,
             file: None,
             seq: 0,
+            state: RecordingState::Recording,
+            stopped: None,
+            segment_opened: false,
         };
-        r.open()?;
+        if let Err(e) = r.open() {
+            if fault_state(&e) != RecordingState::DiskFull {
+                return Err(e);
+            }
+            r.stop(RecordingState::DiskFull, &format!("{e:#}"));
+        }
         Ok(r)
     }
 
-    /// The file being written.
+    /// The file being written (none while the recording is stopped).
     pub fn path(&self) -> Option<&Path> {
         self.file.as_ref().map(|f| f.path.as_path())
+    }
+
+    /// What the recording is doing: [`RecordingState::Recording`], or why it is stopped.
+    pub fn state(&self) -> RecordingState {
+        self.state
+    }
+
+    /// The segment being written, or the last one tried while stopped.
+    pub fn segment(&self) -> u32 {
+        self.segment
     }
 
     fn open(&mut self) -> anyhow::Result<()> {
@@ -156,6 +243,7 @@ impl Recorder {
             std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
         }
         let file = File::create(&path).with_context(|| format!("creating {}", path.display()))?;
+        let identity = identity(&file.metadata().with_context(|| format!("reading {}", path.display()))?);
         let mut writer = mcap::WriteOptions::new()
             .compression(Some(mcap::Compression::Zstd))
             .profile("")
@@ -183,26 +271,62 @@ impl Recorder {
             let id = writer.add_channel(schema_id, topic, "json", &BTreeMap::new())?;
             channels.insert(topic, id);
         }
+        // The header, config and schemas reach the file now, so a file that cannot be written fails here.
+        writer.flush().with_context(|| format!("writing {}", path.display()))?;
         tracing::info!(path = %path.display(), segment = self.segment, "recording");
-        self.file = Some(Segment { path, writer, channels, sequence: 0, opened: Instant::now() });
+        self.file = Some(Segment { path, writer, channels, sequence: 0, opened: Instant::now(), identity });
+        self.state = RecordingState::Recording;
+        self.segment_opened = true;
         Ok(())
     }
 
-    fn write(&mut self, topic: &'static str, time_ns: i64, value: &Value) -> anyhow::Result<()> {
-        let Some(f) = self.file.as_mut() else { return Ok(()) };
-        let Some(&channel_id) = f.channels.get(topic) else { return Ok(()) };
+    /// Stops the recording in `state` after a fault (`why`), saying so once in the log. The segment's writer is
+    /// dropped, which tries to finish the file (this fails on a full disk, where the file keeps its whole
+    /// chunks, and succeeds on a deleted file, whose space it releases).
+    fn stop(&mut self, state: RecordingState, why: &str) {
+        let path = segment_path(&self.base, self.segment);
+        drop(self.file.take());
+        let now = Instant::now();
+        self.stopped = Some(Stopped { at: now, last_try: now, lost: 0 });
+        self.state = state;
+        let then = match state {
+            RecordingState::DiskFull => "the next segment starts when the disk has space again",
+            _ => "the next segment starts when it can be written",
+        };
+        tracing::error!(
+            path = %path.display(),
+            segment = self.segment,
+            "recording {state}: {why}; the file keeps everything up to its last whole chunk (`orr-daemon recover` \
+             finishes it); the daemon goes on without recording, {then}"
+        );
+    }
+
+    /// Stops the recording after the write error `e`.
+    fn fail(&mut self, e: &anyhow::Error) {
+        self.stop(fault_state(e), &format!("{e:#}"));
+    }
+
+    fn write(&mut self, topic: &'static str, time_ns: i64, value: &Value) {
+        let Some(f) = self.file.as_mut() else {
+            if let Some(s) = self.stopped.as_mut() {
+                s.lost += 1;
+            }
+            return;
+        };
+        let Some(&channel_id) = f.channels.get(topic) else { return };
         f.sequence = f.sequence.wrapping_add(1);
         let t = u64::try_from(time_ns).unwrap_or(0);
         let header = mcap::records::MessageHeader { channel_id, sequence: f.sequence, log_time: t, publish_time: t };
-        f.writer.write_to_known_channel(&header, &serde_json::to_vec(value)?)?;
-        Ok(())
+        let result = serde_json::to_vec(value)
+            .map_err(anyhow::Error::from)
+            .and_then(|data| f.writer.write_to_known_channel(&header, &data).map_err(anyhow::Error::from));
+        if let Err(e) = result {
+            self.fail(&e);
+        }
     }
 
     /// Records a received cue and its outcome.
-    ///
-    /// # Errors
-    /// A write error.
-    pub fn cue(&mut self, cue: &Cue, recv_ns: i64, outcome: &Result<(), Rejection>) -> anyhow::Result<()> {
+    pub fn cue(&mut self, cue: &Cue, recv_ns: i64, outcome: &Result<(), Rejection>) {
         let mut m = sample_json(bytes_of(cue), self.seq, recv_ns, outcome);
         self.seq += 1;
         m.insert(
@@ -211,14 +335,11 @@ impl Recorder {
                    "flags": cue.flags, "origin": cue.origin, "direction": cue.direction,
                    "variance_m2": cue.variance_m2(), "confidence": cue.confidence()}),
         );
-        self.write(TOPIC_CUES, recv_ns, &Value::Object(m))
+        self.write(TOPIC_CUES, recv_ns, &Value::Object(m));
     }
 
     /// Records a received object list and its outcome.
-    ///
-    /// # Errors
-    /// A write error.
-    pub fn objects(&mut self, list: &ObjectList, recv_ns: i64, outcome: &Result<(), Rejection>) -> anyhow::Result<()> {
+    pub fn objects(&mut self, list: &ObjectList, recv_ns: i64, outcome: &Result<(), Rejection>) {
         let mut m = sample_json(bytes_of(list), self.seq, recv_ns, outcome);
         self.seq += 1;
         let objects: Vec<Value> = list
@@ -226,79 +347,118 @@ impl Recorder {
             .map(|o| json!({"id": o.id, "x_m": o.x_m, "y_m": o.y_m, "radius_m": o.radius_m, "label": o.label_lossy()}))
             .collect();
         m.insert("list".into(), json!({"stamp_ns": list.stamp_ns, "count": list.count, "objects": objects}));
-        self.write(TOPIC_OBJECTS, recv_ns, &Value::Object(m))
+        self.write(TOPIC_OBJECTS, recv_ns, &Value::Object(m));
     }
 
     /// Records a tick marker and its referents.
-    ///
-    /// # Errors
-    /// A write error.
-    pub fn tick(&mut self, tick: u64, now_ns: i64, referents: &[(Referent, Option<String>)]) -> anyhow::Result<()> {
-        self.write(TOPIC_TICKS, now_ns, &json!({"tick": tick, "now_ns": now_ns, "inputs": self.seq}))?;
+    pub fn tick(&mut self, tick: u64, now_ns: i64, referents: &[(Referent, Option<String>)]) {
+        self.write(TOPIC_TICKS, now_ns, &json!({"tick": tick, "now_ns": now_ns, "inputs": self.seq}));
         for (r, label) in referents {
-            self.write(TOPIC_REFERENTS, now_ns, &referent_json(r, label.as_deref()))?;
+            self.write(TOPIC_REFERENTS, now_ns, &referent_json(r, label.as_deref()));
         }
-        Ok(())
     }
 
     /// Records a config change applied at `now_ns`, after the inputs recorded so far: `config` in full, the keys
     /// that changed and where the change came from.
-    ///
-    /// # Errors
-    /// A write error.
-    pub fn config_change(
-        &mut self,
-        now_ns: i64,
-        config: &Config,
-        changed: &[String],
-        source: &str,
-    ) -> anyhow::Result<()> {
+    pub fn config_change(&mut self, now_ns: i64, config: &Config, changed: &[String], source: &str) {
         let value = json!({"seq": self.seq, "source": source, "changed": changed, "config": config.to_toml_string()});
         self.seq += 1;
-        self.write(TOPIC_CONFIG, now_ns, &value)
+        self.write(TOPIC_CONFIG, now_ns, &value);
     }
 
     /// Records the status counters.
-    ///
-    /// # Errors
-    /// A write error.
-    pub fn status(&mut self, status: &Status) -> anyhow::Result<()> {
-        self.write(TOPIC_STATUS, status.stamp_ns, &status_json(status))
+    pub fn status(&mut self, status: &Status) {
+        self.write(TOPIC_STATUS, status.stamp_ns, &status_json(status));
     }
 
     /// Records the field and the scene.
-    ///
-    /// # Errors
-    /// A write error.
-    pub fn visuals(&mut self, now_ns: i64, grid: &Value, scene: &Value) -> anyhow::Result<()> {
-        self.write(TOPIC_FIELD, now_ns, grid)?;
-        self.write(TOPIC_SCENE, now_ns, scene)
+    pub fn visuals(&mut self, now_ns: i64, grid: &Value, scene: &Value) {
+        self.write(TOPIC_FIELD, now_ns, grid);
+        self.write(TOPIC_SCENE, now_ns, scene);
     }
 
-    /// Closes the current chunk and flushes it to the file; then starts the next file if the current one
-    /// has reached its size or age.
-    ///
-    /// # Errors
-    /// A write error.
-    pub fn flush_and_rotate(&mut self) -> anyhow::Result<()> {
-        let Some(f) = self.file.as_mut() else { return Ok(()) };
-        f.writer.flush()?;
-        let size = std::fs::metadata(&f.path).map(|m| m.len()).unwrap_or(0);
+    /// Closes the current chunk and flushes it to the file, checks that the file is still the one being written
+    /// (not deleted or replaced), and starts the next file if the current one has reached its size or age. A
+    /// stopped recording tries to start its next segment instead, every [`RESUME_PERIOD`] (after a full disk,
+    /// once [`RESUME_MIN_FREE_BYTES`] are free).
+    pub fn flush_and_rotate(&mut self) {
+        if self.stopped.is_some() {
+            self.try_resume();
+            return;
+        }
+        let Some(f) = self.file.as_mut() else { return };
+        if let Err(e) = f.writer.flush() {
+            self.fail(&e.into());
+            return;
+        }
+        let size = match std::fs::metadata(&f.path) {
+            Ok(m) if identity(&m) == f.identity => m.len(),
+            other => {
+                let why = match other {
+                    Err(e) => format!("{} is gone ({e})", f.path.display()),
+                    Ok(_) => format!("{} was replaced by another file", f.path.display()),
+                };
+                self.stop(RecordingState::FileDeleted, &why);
+                return;
+            }
+        };
         let age = f.opened.elapsed().as_secs();
         if (self.rotate_bytes > 0 && size >= self.rotate_bytes) || (self.rotate_secs > 0 && age >= self.rotate_secs) {
-            self.finish_segment()?;
+            if let Some(mut f) = self.file.take() {
+                match f.writer.finish() {
+                    Ok(_) => tracing::info!(path = %f.path.display(), "recording finished"),
+                    Err(e) => {
+                        self.file = Some(f);
+                        self.fail(&e.into());
+                        return;
+                    }
+                }
+            }
             self.segment += 1;
-            self.open()?;
+            self.segment_opened = false;
+            if let Err(e) = self.open() {
+                self.fail(&e);
+            }
         }
-        Ok(())
     }
 
-    fn finish_segment(&mut self) -> anyhow::Result<()> {
-        if let Some(mut f) = self.file.take() {
-            f.writer.finish()?;
-            tracing::info!(path = %f.path.display(), "recording finished");
+    /// A stopped recording: starts the next segment if the last try was [`RESUME_PERIOD`] ago and (after a full
+    /// disk) there is space; a failed try stays stopped without another log line.
+    fn try_resume(&mut self) {
+        let Some(stopped) = self.stopped else { return };
+        if stopped.last_try.elapsed() < RESUME_PERIOD {
+            return;
         }
-        Ok(())
+        if let Some(s) = self.stopped.as_mut() {
+            s.last_try = Instant::now();
+        }
+        if self.state == RecordingState::DiskFull {
+            let dir = self.base.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
+            if free_bytes(dir).is_some_and(|free| free < RESUME_MIN_FREE_BYTES) {
+                return;
+            }
+        }
+        // A segment that was never opened (the first try at the start, or a failed rotation) keeps its number.
+        let next = if self.segment_opened { self.segment + 1 } else { self.segment };
+        let previous = self.segment;
+        self.segment = next;
+        match self.open() {
+            Ok(()) => {
+                self.stopped = None;
+                tracing::info!(
+                    segment = self.segment,
+                    stopped_secs = stopped.at.elapsed().as_secs_f64(),
+                    records_not_written = stopped.lost,
+                    "recording resumed in a new segment"
+                );
+            }
+            Err(e) => {
+                // Whatever `open` managed to create is empty of data: remove it, so the next try uses its name.
+                let _ = std::fs::remove_file(segment_path(&self.base, next));
+                self.segment = previous;
+                tracing::debug!("the recording cannot resume yet: {e:#}");
+            }
+        }
     }
 
     /// Writes the summary and closes the file.
@@ -306,7 +466,11 @@ impl Recorder {
     /// # Errors
     /// A write error.
     pub fn finish(mut self) -> anyhow::Result<()> {
-        self.finish_segment()
+        if let Some(mut f) = self.file.take() {
+            f.writer.finish()?;
+            tracing::info!(path = %f.path.display(), "recording finished");
+        }
+        Ok(())
     }
 }
 
@@ -380,4 +544,20 @@ pub fn recover(input: &Path, output: &Path) -> anyhow::Result<RecoverReport> {
     }
     writer.finish().with_context(|| format!("finishing {}", output.display()))?;
     Ok(report)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_full_disk_is_told_from_other_write_errors() {
+        let io = |code| anyhow::Error::from(mcap::McapError::Io(std::io::Error::from_raw_os_error(code)));
+        assert_eq!(fault_state(&io(libc::ENOSPC).context("writing x.mcap")), RecordingState::DiskFull);
+        assert_eq!(fault_state(&io(libc::EDQUOT)), RecordingState::DiskFull);
+        assert_eq!(fault_state(&io(libc::EACCES)), RecordingState::WriteError);
+        let plain = anyhow::Error::from(std::io::Error::from_raw_os_error(libc::ENOSPC)).context("creating x.mcap");
+        assert_eq!(fault_state(&plain), RecordingState::DiskFull);
+        assert_eq!(fault_state(&anyhow::anyhow!("something else")), RecordingState::WriteError);
+    }
 }

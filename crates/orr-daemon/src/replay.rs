@@ -262,7 +262,7 @@ mod tests {
         let list =
             ObjectList::from_objects(t0, &[Object::new(1, 0.5, 0.5, 0.04), Object::new(2, 1.5, 0.5, 0.04)]).unwrap();
         let outcome = p.on_objects(&list, t0);
-        rec.objects(&list, t0, &outcome).unwrap();
+        rec.objects(&list, t0, &outcome);
         let mut now = t0;
         for k in 0..120_i64 {
             // Cue-driven ticks 1-30 ms apart, with a timer tick (100 ms later, no cue) now and then.
@@ -271,13 +271,13 @@ mod tests {
                 let x = if k < 60 { 1.5 } else { 0.5 };
                 let cue = Cue::point(now, 0, MODALITY_POINTING, x, 0.5);
                 let outcome = p.on_cue(&cue, now + 50_000);
-                rec.cue(&cue, now + 50_000, &outcome).unwrap();
+                rec.cue(&cue, now + 50_000, &outcome);
             } else {
                 now += 100_000_000;
             }
             let (tick_ns, refs) = p.tick(now + 80_000);
             let refs: Vec<(Referent, Option<String>)> = refs.iter().map(|r| (*r, None)).collect();
-            rec.tick(p.tick_count(), tick_ns, &refs).unwrap();
+            rec.tick(p.tick_count(), tick_ns, &refs);
         }
         assert_eq!(p.referents()[0].object(), Some(1));
         rec.finish().unwrap();

@@ -13,7 +13,9 @@ use iceoryx2::port::publisher::Publisher;
 use iceoryx2::port::subscriber::Subscriber;
 use iceoryx2::prelude::*;
 use iceoryx2::waitset::WaitSetRunResult;
-use orr_msgs::{Cue, FieldInfo, ObjectList, OpenServices, Referent, STATE_RECOGNIZED, Services, Status};
+use orr_msgs::{
+    Cue, FieldInfo, ObjectList, OpenServices, RecordingState, Referent, STATE_RECOGNIZED, Services, Status,
+};
 
 use crate::clock::realtime_ns;
 use crate::config::{Config, TickMode};
@@ -620,6 +622,7 @@ impl<'p> Service<'p> {
                 overruns = s.tick_overruns,
                 publish_errors = self.publish_errors,
                 live_dropped = self.tuning.live.as_ref().map_or(0, LiveServer::dropped),
+                recording = self.recorder.as_ref().map_or(RecordingState::Off, Recorder::state).name(),
                 "summary"
             );
         }
@@ -627,11 +630,14 @@ impl<'p> Service<'p> {
 
     /// Publishes and records the counters, stamped now.
     fn publish_status(&mut self) {
+        let recording = self.recorder.as_ref().map(|r| (r.state(), r.segment()));
         let s = {
             let s = self.pipeline.status_mut();
             s.stamp_ns = realtime_ns();
             s.uptime_ns = u64::try_from(self.started.elapsed().as_nanos()).unwrap_or(u64::MAX);
             s.live_dropped = self.tuning.live.as_ref().map_or(0, LiveServer::dropped);
+            s.recording_state = recording.map_or(RecordingState::Off, |(state, _)| state).value();
+            s.recording_segment = recording.map_or(0, |(_, segment)| segment);
             *s
         };
         if let Err(e) = self.ports.status_pub.send_copy(s) {
@@ -663,11 +669,11 @@ impl<'p> Service<'p> {
     }
 }
 
-/// Runs one recording step; a write error stops the recording (with a log line), never the service.
-fn record(recorder: &mut Option<Recorder>, step: impl FnOnce(&mut Recorder) -> anyhow::Result<()>) {
-    if let Some(Err(e)) = recorder.as_mut().map(step) {
-        tracing::error!("recording stopped after a write error: {e:#}");
-        *recorder = None;
+/// Runs one recording step, if there is a recording (a write fault stops the recording inside the
+/// [`Recorder`], never the service).
+fn record(recorder: &mut Option<Recorder>, step: impl FnOnce(&mut Recorder)) {
+    if let Some(rec) = recorder.as_mut() {
+        step(rec);
     }
 }
 

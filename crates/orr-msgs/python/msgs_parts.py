@@ -36,6 +36,12 @@ from typing import Any, Dict, Iterable, List, NamedTuple, Optional, Sequence, Tu
         """The snake_case name used by the daemon: ``"non_finite"``, ``"ray_away"``, ..."""
         return self.name.lower()
 
+#: class RecordingState
+    @property
+    def state_name(self) -> str:
+        """The name used by the daemon: ``"recording"``, ``"stopped: disk full"``, ..."""
+        return _RECORDING_STATE_NAMES[int(self)]
+
 #: helpers
 def state_name(state: int) -> Optional[str]:
     """The name of a ``Referent.state`` value ("idle", "tracking", "recognized"), or None."""
@@ -358,6 +364,12 @@ ObjectSpec = Union[Tuple[int, float, float, float], Tuple[int, float, float, flo
     def rejected_dict(self) -> Dict[str, int]:
         """All per-reason counters by name."""
         return {name: int(n) for name, n in zip(REJECT_REASON_NAMES, self.rejected_by_reason)}
+
+    @property
+    def recording_state_name(self) -> str:
+        """The recording state's name (``"recording"``, ``"stopped: disk full"``, ...); ``"unknown N"``
+        for a value this version does not define."""
+        return _RECORDING_STATE_NAMES.get(int(self.recording_state), f"unknown {int(self.recording_state)}")
 
 #: class PubSubSettings
     def apply(self, builder: Any) -> Any:

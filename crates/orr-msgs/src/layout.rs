@@ -5,8 +5,8 @@ use serde::Serialize;
 use serde::ser::SerializeMap;
 
 use crate::{
-    CONSTANTS, Cue, DEFAULT_PREFIX, FieldInfo, INPUT_EVENT_SETTINGS, Object, ObjectList, Referent, RejectReason,
-    SERVICE_SPECS, Status,
+    CONSTANTS, Cue, DEFAULT_PREFIX, FieldInfo, INPUT_EVENT_SETTINGS, Object, ObjectList, RecordingState, Referent,
+    RejectReason, SERVICE_SPECS, Status,
 };
 
 /// One field of a wire type.
@@ -83,7 +83,7 @@ const _: () = assert!(size_of::<Object>() == 64);
 const _: () = assert!(size_of::<ObjectList>() == 4112);
 const _: () = assert!(size_of::<Referent>() == 72);
 const _: () = assert!(size_of::<FieldInfo>() == 48);
-const _: () = assert!(size_of::<Status>() == 232);
+const _: () = assert!(size_of::<Status>() == 240);
 
 static LAYOUT: [TypeLayout; 6] =
     [Cue::LAYOUT, Object::LAYOUT, ObjectList::LAYOUT, Referent::LAYOUT, FieldInfo::LAYOUT, Status::LAYOUT];
@@ -97,7 +97,8 @@ pub fn layout() -> &'static [TypeLayout] {
 
 /// [`layout`] as JSON, together with the constants and service settings a peer needs:
 /// `{"types": [{"name", "type_name", "size", "align", "fields": [{"name", "type", "offset",
-/// "size"}]}], "constants": {...}, "reject_reasons": [{"value", "name"}], "services": {...}}`.
+/// "size"}]}], "constants": {...}, "reject_reasons": [{"value", "name"}], "recording_states": [{"value", "name"}],
+/// "services": {...}}`.
 #[must_use]
 pub fn layout_json() -> String {
     #[derive(Serialize)]
@@ -105,6 +106,7 @@ pub fn layout_json() -> String {
         types: &'static [TypeLayout],
         constants: Constants,
         reject_reasons: Vec<Reason>,
+        recording_states: Vec<Reason>,
         services: ServicesDoc,
     }
     #[derive(Serialize)]
@@ -151,6 +153,7 @@ pub fn layout_json() -> String {
         types: layout(),
         constants: Constants,
         reject_reasons: RejectReason::ALL.iter().map(|r| Reason { value: r.value(), name: r.name() }).collect(),
+        recording_states: RecordingState::ALL.iter().map(|r| Reason { value: r.value(), name: r.name() }).collect(),
         services: ServicesDoc,
     };
     let mut json = serde_json::to_string_pretty(&document).expect("the layout serialises: string keys, plain values");

@@ -68,7 +68,8 @@
 //! Each payload is written once, in `wire_struct!` (see `src/wire.rs`), which derives from it the
 //! `#[repr(C)]` struct, the iceoryx2 type name, its [`TypeLayout`] (with the docs), a
 //! compile-time proof that it has no padding, and [`WireBytes`] ([`bytes_of`], [`from_bytes`]).
-//! State and reject reason names are written once, in `wire_enum!` ([`State`], [`RejectReason`]),
+//! State, reject reason and recording state names are written once, in `wire_enum!` ([`State`],
+//! [`RejectReason`], [`RecordingState`]),
 //! the constants once, in `wire_constants!` ([`CONSTANTS`]). The Python mirror `orr.msgs` is
 //! generated from these (`crates/orr-msgs/tests/python_mirror/generate.rs`).
 
@@ -95,7 +96,7 @@ pub use services::{
     OpenErrorKind, OpenServices, PrefixError, PubSubSettings, REFERENTS_SETTINGS, SERVICE_SPECS, STATUS_SETTINGS,
     ServiceSpec, Services,
 };
-pub use status::{RejectReason, Status};
+pub use status::{RecordingState, RejectReason, Status};
 pub use wire::{WireBytes, WireField, bytes_of, from_bytes};
 
 #[cfg(test)]
@@ -328,6 +329,13 @@ mod tests {
         }
         assert_eq!(RejectReason::from_u8(REJECT_REASON_COUNT as u8), None);
         assert_eq!(RejectReason::from_name("nope"), None);
+        for (i, r) in RecordingState::ALL.iter().enumerate() {
+            assert_eq!(usize::from(r.value()), i);
+            assert_eq!(RecordingState::from_name(r.name()), Some(*r));
+        }
+        assert_eq!(RecordingState::DiskFull.name(), "stopped: disk full");
+        assert_eq!(Status { recording_state: 1, ..Status::default() }.recording(), Some(RecordingState::Recording));
+        assert_eq!(Status { recording_state: 9, ..Status::default() }.recording(), None);
         let mut s = Status::default();
         s.record_rejection(RejectReason::RayAway);
         s.record_rejection(RejectReason::RayAway);

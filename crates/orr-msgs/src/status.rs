@@ -55,10 +55,29 @@ impl RejectReason {
 
 const _: () = assert!(RejectReason::ALL.len() == REJECT_REASON_COUNT);
 
+wire_enum! {
+    /// What the daemon's recording is doing, [`Status::recording_state`] on the wire. A recording stopped by a
+    /// fault starts its next segment when the fault is gone (docs/RELIABILITY.md, "The recording disk fills").
+    pub enum RecordingState {
+        /// The daemon runs without a recording (no `daemon.record` path).
+        Off = 0 => "off",
+        /// Writing segment [`Status::recording_segment`].
+        Recording = 1 => "recording",
+        /// Stopped: a write failed because the file system is full (`ENOSPC`, or the disk quota `EDQUOT`).
+        DiskFull = 2 => "stopped: disk full",
+        /// Stopped: the file being written was deleted or replaced under the daemon.
+        FileDeleted = 3 => "stopped: file deleted",
+        /// Stopped: a write or the next file's creation failed for another reason (permission, read-only file
+        /// system, I/O error; the daemon's log names it).
+        WriteError = 4 => "stopped: write error",
+    }
+}
+
 wire_struct! {
-    /// The daemon's counters, published on `<prefix>/status` (history 1) about once a second. All
-    /// counters count since the daemon started. 232 bytes, alignment 8. `.v3`: `.v2` added `live_dropped`,
-    /// and `stamp_stale` (reason 16) lengthened `rejected_by_reason` from 16 to 17 slots.
+    /// The daemon's counters, published on `<prefix>/status` (history 1) about once a second, and the state of
+    /// its recording. All counters count since the daemon started. 240 bytes, alignment 8. `.v3`: `.v2` added
+    /// `live_dropped`; `.v3` lengthened `rejected_by_reason` from 16 to 17 slots (`stamp_stale`, reason 16) and
+    /// added `recording_state` and `recording_segment`.
     #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
     #[type_name("orr::Status.v3")]
     pub struct Status {
@@ -89,6 +108,13 @@ wire_struct! {
         /// Live-view frames (field and scene, referents, status) dropped because the daemon's Foxglove server
         /// (`run --foxglove`) did not keep up; 0 without it.
         pub live_dropped: u64,
+        /// What the recording is doing: a [`RecordingState`] value.
+        pub recording_state: u8,
+        /// Zero.
+        pub _reserved0: [u8; 3],
+        /// The segment being written, or the one that was written last while the recording is stopped (0: the
+        /// file named by `daemon.record`, n: its `-<n:03>` successor).
+        pub recording_segment: u32,
     }
 }
 
@@ -97,6 +123,12 @@ impl Status {
     #[must_use]
     pub const fn rejected(&self, reason: RejectReason) -> u64 {
         self.rejected_by_reason[reason.index()]
+    }
+
+    /// The [`RecordingState`] of [`Status::recording_state`], if this version defines its value.
+    #[must_use]
+    pub const fn recording(&self) -> Option<RecordingState> {
+        RecordingState::from_u8(self.recording_state)
     }
 
     /// Counts one rejection for `reason` (and in `rejected_total`), saturating.

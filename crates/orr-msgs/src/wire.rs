@@ -123,7 +123,7 @@ macro_rules! wire_struct {
     };
 }
 
-/// Defines a `u8` enum of the wire whose every value has one snake_case name, with `ALL`,
+/// Defines a `u8` enum of the wire whose every value has one name, with `ALL`,
 /// `name`, `doc`, `from_u8`, `from_name` and `Display`: the names are written only here.
 macro_rules! wire_enum {
     (
@@ -149,7 +149,8 @@ macro_rules! wire_enum {
             /// All values, in the order of their values.
             pub const ALL: [Self; [$($value),*].len()] = [$(Self::$variant),*];
 
-            /// The snake_case name used in logs, the status JSON and the Python mirror.
+            /// The name used in logs, the status JSON and the Python mirror (snake_case, but a recording state reads
+            /// as a phrase: `"stopped: disk full"`).
             #[must_use]
             pub const fn name(self) -> &'static str {
                 match self {

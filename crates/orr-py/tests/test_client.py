@@ -198,6 +198,9 @@ def test_status_counts_a_rejected_nan_cue_and_recognition_goes_on() -> None:
         assert status["rejected_by_reason"]["non_finite"] == 1
         assert status["rejected_total"] == 1
         assert status["received_cues"] >= 1 and status["accepted_cues"] == status["received_cues"] - 1
+        # The daemon runs without --record.
+        assert status["recording_state"] == "off"
+        assert msgs.RecordingState.STOPPED_DISK_FULL.state_name == "stopped: disk full"
         refs: List[DaemonReferent] = []
 
         def step() -> None:

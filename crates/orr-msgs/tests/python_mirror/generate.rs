@@ -6,8 +6,8 @@
 use std::fmt::Write as _;
 
 use orr_msgs::{
-    CONSTANTS, CUES_SETTINGS, DEFAULT_PREFIX, FieldLayout, INPUT_EVENT_SETTINGS, RejectReason, SERVICE_SPECS, State,
-    TypeLayout,
+    CONSTANTS, CUES_SETTINGS, DEFAULT_PREFIX, FieldLayout, INPUT_EVENT_SETTINGS, RecordingState, RejectReason,
+    SERVICE_SPECS, State, TypeLayout,
 };
 
 /// The hand-written Python: sections that start with a line `#: NAME`.
@@ -196,6 +196,12 @@ fn public_names(body: &str) -> Vec<String> {
     names
 }
 
+/// A wire name as a Python constant's name: `"stopped: disk full"` is `STOPPED_DISK_FULL`.
+fn py_ident(name: &str) -> String {
+    let words: Vec<&str> = name.split(|c: char| !c.is_ascii_alphanumeric()).filter(|w| !w.is_empty()).collect();
+    words.join("_").to_uppercase()
+}
+
 /// The whole mirror.
 pub fn mirror() -> String {
     let mut body = String::new();
@@ -227,6 +233,19 @@ pub fn mirror() -> String {
         let upper = r.name().to_uppercase();
         let _ = writeln!(body, "REJECT_{upper} = RejectReason.{upper}");
     }
+
+    let _ = writeln!(
+        body,
+        "\n\nclass RecordingState(enum.IntEnum):\n{}\n",
+        docstring("What the daemon's recording is doing, ``Status.recording_state``.", "    ")
+    );
+    for r in RecordingState::ALL {
+        let _ = writeln!(body, "    {} = {}\n{}", py_ident(r.name()), r.value(), docstring(&py_doc(r.doc()), "    "));
+    }
+    let names: Vec<String> =
+        RecordingState::ALL.iter().map(|r| format!("    {}: \"{}\",\n", r.value(), r.name())).collect();
+    let _ = writeln!(body, "\n{}", part("class RecordingState"));
+    let _ = writeln!(body, "\n\n_RECORDING_STATE_NAMES: Dict[int, str] = {{\n{}}}", names.concat());
     let _ = writeln!(body, "\n\n{}", part("helpers"));
 
     for t in orr_msgs::layout() {

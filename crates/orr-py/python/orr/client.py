@@ -187,7 +187,9 @@ def status_dict(status: msgs.Status) -> Dict[str, Any]:
     """The counters of a ``msgs.Status`` as a dict, the same keys as the recording's ``/orr/status``:
     ``stamp_ns``, ``uptime_ns``, ``received_cues``, ``received_objects``, ``accepted_cues``,
     ``accepted_objects``, ``rejected_total``, ``rejected_by_reason`` (a dict by reason name, e.g.
-    ``"non_finite"``), ``referents_published``, ``fields_published``, ``ticks``, ``tick_overruns``, ``live_dropped``."""
+    ``"non_finite"``), ``referents_published``, ``fields_published``, ``ticks``, ``tick_overruns``, ``live_dropped``,
+    ``recording_state`` (its name: ``"off"``, ``"recording"``, ``"stopped: disk full"``, ``"stopped: file deleted"``,
+    ``"stopped: write error"``) and ``recording_segment``."""
     return {
         "stamp_ns": int(status.stamp_ns),
         "uptime_ns": int(status.uptime_ns),
@@ -202,6 +204,8 @@ def status_dict(status: msgs.Status) -> Dict[str, Any]:
         "ticks": int(status.ticks),
         "tick_overruns": int(status.tick_overruns),
         "live_dropped": int(status.live_dropped),
+        "recording_state": status.recording_state_name,
+        "recording_segment": int(status.recording_segment),
     }
 
 

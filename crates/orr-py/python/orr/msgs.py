@@ -81,6 +81,7 @@ __all__ = [
     "REJECT_UNKNOWN_KIND",
     "REJECT_UNKNOWN_MODALITY",
     "REJECT_ZERO_DIRECTION",
+    "RecordingState",
     "Referent",
     "RejectReason",
     "STATE_IDLE",
@@ -205,6 +206,39 @@ REJECT_INVALID_VARIANCE = RejectReason.INVALID_VARIANCE
 REJECT_INVALID_CONFIDENCE = RejectReason.INVALID_CONFIDENCE
 REJECT_OTHER = RejectReason.OTHER
 REJECT_STAMP_STALE = RejectReason.STAMP_STALE
+
+
+class RecordingState(enum.IntEnum):
+    """What the daemon's recording is doing, ``Status.recording_state``."""
+
+    OFF = 0
+    """The daemon runs without a recording (no ``daemon.record`` path)."""
+    RECORDING = 1
+    """Writing segment ``Status.recording_segment``."""
+    STOPPED_DISK_FULL = 2
+    """Stopped: a write failed because the file system is full (``ENOSPC``, or the disk quota
+    ``EDQUOT``).
+    """
+    STOPPED_FILE_DELETED = 3
+    """Stopped: the file being written was deleted or replaced under the daemon."""
+    STOPPED_WRITE_ERROR = 4
+    """Stopped: a write or the next file's creation failed for another reason (permission,
+    read-only file system, I/O error; the daemon's log names it).
+    """
+
+    @property
+    def state_name(self) -> str:
+        """The name used by the daemon: ``"recording"``, ``"stopped: disk full"``, ..."""
+        return _RECORDING_STATE_NAMES[int(self)]
+
+
+_RECORDING_STATE_NAMES: Dict[int, str] = {
+    0: "off",
+    1: "recording",
+    2: "stopped: disk full",
+    3: "stopped: file deleted",
+    4: "stopped: write error",
+}
 
 
 def state_name(state: int) -> Optional[str]:
@@ -755,10 +789,11 @@ class FieldInfo(ctypes.Structure):
 
 
 class Status(ctypes.Structure):
-    """The daemon's counters, published on ``<prefix>/status`` (history 1) about once a second. All
-    counters count since the daemon started. 232 bytes, alignment 8. ``.v3``: ``.v2`` added
-    ``live_dropped``, and ``stamp_stale`` (reason 16) lengthened ``rejected_by_reason`` from 16 to
-    17 slots.
+    """The daemon's counters, published on ``<prefix>/status`` (history 1) about once a second, and
+    the state of its recording. All counters count since the daemon started. 240 bytes, alignment
+    8. ``.v3``: ``.v2`` added ``live_dropped``; ``.v3`` lengthened ``rejected_by_reason`` from 16
+    to 17 slots (``stamp_stale``, reason 16) and added ``recording_state`` and
+    ``recording_segment``.
 
     Fields (byte offset, type):
 
@@ -780,6 +815,11 @@ class Status(ctypes.Structure):
       period.
     - ``live_dropped`` (224, u64): Live-view frames (field and scene, referents, status) dropped
       because the daemon's Foxglove server (``run --foxglove``) did not keep up; 0 without it.
+    - ``recording_state`` (232, u8): What the recording is doing: a ``RecordingState`` value.
+    - ``_reserved0`` (233, u8[3]): Zero.
+    - ``recording_segment`` (236, u32): The segment being written, or the one that was written last
+      while the recording is stopped (0: the file named by ``daemon.record``, n: its ``-<n:03>``
+      successor).
     """
 
     _fields_ = [
@@ -796,6 +836,9 @@ class Status(ctypes.Structure):
         ("ticks", ctypes.c_uint64),
         ("tick_overruns", ctypes.c_uint64),
         ("live_dropped", ctypes.c_uint64),
+        ("recording_state", ctypes.c_uint8),
+        ("_reserved0", ctypes.c_uint8 * 3),
+        ("recording_segment", ctypes.c_uint32),
     ]
 
     stamp_ns: int
@@ -810,6 +853,8 @@ class Status(ctypes.Structure):
     ticks: int
     tick_overruns: int
     live_dropped: int
+    recording_state: int
+    recording_segment: int
 
     @staticmethod
     def type_name() -> str:
@@ -835,6 +880,12 @@ class Status(ctypes.Structure):
     def rejected_dict(self) -> Dict[str, int]:
         """All per-reason counters by name."""
         return {name: int(n) for name, n in zip(REJECT_REASON_NAMES, self.rejected_by_reason)}
+
+    @property
+    def recording_state_name(self) -> str:
+        """The recording state's name (``"recording"``, ``"stopped: disk full"``, ...); ``"unknown N"``
+        for a value this version does not define."""
+        return _RECORDING_STATE_NAMES.get(int(self.recording_state), f"unknown {int(self.recording_state)}")
 
 
 class PubSubSettings(NamedTuple):
