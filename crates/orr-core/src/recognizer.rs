@@ -315,6 +315,21 @@ impl Recognizer {
         self.tick
     }
 
+    /// Moves every time the recogniser keeps by `delta_ns` (saturating): its clock, each cue's stamp and each
+    /// person's last activity. For a caller whose clock stepped (a wall clock set back by NTP): the state is the
+    /// same as if the clock had always read the new time, so each cue keeps its age and times out when it would
+    /// have, and a new cue on the new clock is not older than the ones before it. Fields, streaks and
+    /// recognitions are untouched.
+    pub fn shift_clock(&mut self, delta_ns: i64) {
+        self.now_ns = self.now_ns.saturating_add(delta_ns);
+        for p in self.persons.values_mut() {
+            p.last_active_ns = p.last_active_ns.saturating_add(delta_ns);
+            for c in p.cues.iter_mut().flatten() {
+                c.stamp_ns = c.stamp_ns.saturating_add(delta_ns);
+            }
+        }
+    }
+
     /// Replaces the object list.
     ///
     /// # Errors

@@ -16,6 +16,20 @@ use crate::config::{Config, TickMode};
 /// that every tick is a valid Euler step (`Recognizer::step_for` needs `dt > 0`).
 pub const MIN_EVENT_DT_SECS: f64 = 1e-9;
 
+/// The least backward movement of the daemon's clock that is taken for a step of the wall clock (NTP, an
+/// operator): 1 ms. `CLOCK_REALTIME` read in one thread never goes back otherwise (slewing only slows it), so this
+/// only keeps sub-millisecond noise held rather than followed.
+pub const CLOCK_STEP_BACK_MIN_NS: i64 = 1_000_000;
+
+/// A step back of the daemon's clock that the pipeline followed (see [`Pipeline::clock_steps_back`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ClockStep {
+    /// The latest clock reading before the step, ns.
+    pub from_ns: i64,
+    /// The first reading after it, ns (`from_ns - to_ns` ns earlier).
+    pub to_ns: i64,
+}
+
 /// How far the fields advance in a tick at `now_ns` after the previous tick at `prev_ns` (both the tick times
 /// the recogniser was given, so the same in the service and in a replay of its recording).
 ///
@@ -80,6 +94,10 @@ pub struct Pipeline {
     referents: Vec<orr_msgs::Referent>,
     tick_mode: TickMode,
     last_dt_secs: f64,
+    /// The latest reading of the daemon's clock given (receive and tick times).
+    clock_ns: Option<i64>,
+    steps_back: u64,
+    last_step_back: Option<ClockStep>,
 }
 
 impl Pipeline {
@@ -105,6 +123,9 @@ impl Pipeline {
             referents: Vec::new(),
             tick_mode: config.daemon.tick_mode,
             last_dt_secs: 0.0,
+            clock_ns: None,
+            steps_back: 0,
+            last_step_back: None,
         })
     }
 
@@ -138,6 +159,7 @@ impl Pipeline {
     /// # Errors
     /// The [`Rejection`]; it has been counted.
     pub fn on_cue(&mut self, cue: &Cue, recv_ns: i64) -> Result<(), Rejection> {
+        self.follow_clock(recv_ns);
         self.status.received_cues += 1;
         let result = self.accept_cue(cue, recv_ns);
         match &result {
@@ -208,6 +230,7 @@ impl Pipeline {
     /// # Errors
     /// The [`Rejection`]; it has been counted and the previous list stays.
     pub fn on_objects(&mut self, list: &ObjectList, recv_ns: i64) -> Result<(), Rejection> {
+        self.follow_clock(recv_ns);
         self.status.received_objects += 1;
         let result = self.accept_objects(list, recv_ns);
         match &result {
@@ -250,11 +273,65 @@ impl Pipeline {
         Ok(())
     }
 
-    /// Runs one tick at `now_ns` (clamped so time never goes backwards; the time used is returned with the
+    /// Follows a reading `t_ns` of the daemon's clock (every receive and tick time comes here first). A reading
+    /// more than [`CLOCK_STEP_BACK_MIN_NS`] before the latest one is the wall clock stepped back: everything kept
+    /// in the clock's time moves back by the step (the recogniser's clock, cue stamps and person activity:
+    /// [`Recognizer::shift_clock`]; the object list's stamp; the cue views), so that cues stamped on the new
+    /// clock are not `stamp_backwards` against the old ones, and the old cues keep their age and time out on
+    /// time instead of stimulating for as long as the step. Deterministic in the readings, so a replay does the
+    /// same. A step forward cannot be told from a pause by this clock alone: the service tells it
+    /// ([`Pipeline::clock_stepped_forward`]).
+    fn follow_clock(&mut self, t_ns: i64) {
+        let Some(latest) = self.clock_ns else {
+            self.clock_ns = Some(t_ns);
+            return;
+        };
+        if t_ns < latest.saturating_sub(CLOCK_STEP_BACK_MIN_NS) {
+            // The recogniser's clock (the last tick's time) is at most `latest`; move it and its stamps by the
+            // step, so a tick at `t_ns` is one step on from it.
+            self.shift_clock(t_ns.saturating_sub(latest));
+            self.steps_back += 1;
+            self.last_step_back = Some(ClockStep { from_ns: latest, to_ns: t_ns });
+            self.clock_ns = Some(t_ns);
+        } else {
+            self.clock_ns = Some(latest.max(t_ns));
+        }
+    }
+
+    /// Moves everything kept in the clock's time by `delta_ns`.
+    fn shift_clock(&mut self, delta_ns: i64) {
+        self.recognizer.shift_clock(delta_ns);
+        self.last_objects_stamp_ns = self.last_objects_stamp_ns.map(|s| s.saturating_add(delta_ns));
+        for view in self.cues.values_mut() {
+            view.stamp_ns = view.stamp_ns.saturating_add(delta_ns);
+        }
+        self.clock_ns = self.clock_ns.map(|c| c.saturating_add(delta_ns));
+    }
+
+    /// The daemon's wall clock stepped forward by `step_ns` (> 0) before the next reading: the service tells it by
+    /// `CLOCK_MONOTONIC`, which a step does not move, and records it; `replay` calls this where the recording
+    /// has it. Everything kept in the clock's time moves on by the step, as for a step back, so the cues keep
+    /// their age and a person is not forgotten for the step's sake. (Without it a step forward would look like a
+    /// pause of the daemon: at a tick before the next cue, every cue would have expired, the person would be
+    /// idle and lose its recognition, and beyond `person_forget_secs` be forgotten with its field.)
+    pub fn clock_stepped_forward(&mut self, step_ns: i64) {
+        if step_ns > 0 {
+            self.shift_clock(step_ns);
+        }
+    }
+
+    /// How many steps back of the daemon's clock the pipeline followed, and the latest.
+    pub fn clock_steps_back(&self) -> (u64, Option<ClockStep>) {
+        (self.steps_back, self.last_step_back)
+    }
+
+    /// Runs one tick at `now_ns` (a step back of the clock is followed, see `follow_clock`; a smaller backward
+    /// movement is held at the last tick's time; the time used is returned with the
     /// referents, one per tracked person, as wire messages). The fields advance by [`field_dt_secs`] of the
     /// config's tick mode, from the previous tick's time to this one: the service and `replay` both come here
     /// with the same tick times, so they advance by the same steps.
     pub fn tick(&mut self, now_ns: i64) -> (i64, &[orr_msgs::Referent]) {
+        self.follow_clock(now_ns);
         let prev_ns = self.recognizer.now_ns();
         let now_ns = now_ns.max(prev_ns);
         let dt_secs = field_dt_secs(self.tick_mode, self.recognizer.config().dt_secs, prev_ns, now_ns);
@@ -464,10 +541,16 @@ mod tests {
         assert_eq!(p.last_dt_secs(), MIN_EVENT_DT_SECS);
         p.tick(t0 + 503_000_000);
         assert_eq!(p.last_dt_secs(), 0.1, "capped at recognizer.dt_secs");
-        // A tick time before the last is held at the last (the clock stepped back).
-        let (now, _) = p.tick(t0);
+        // A tick time less than CLOCK_STEP_BACK_MIN_NS before the last is held at the last.
+        let (now, _) = p.tick(t0 + 502_500_000);
         assert_eq!(now, t0 + 503_000_000);
         assert_eq!(p.last_dt_secs(), MIN_EVENT_DT_SECS);
+        assert_eq!(p.clock_steps_back().0, 0);
+        // Further back, the clock stepped: the pipeline follows it, and the tick is the least step on.
+        let (now, _) = p.tick(t0);
+        assert_eq!(now, t0);
+        assert_eq!(p.last_dt_secs(), MIN_EVENT_DT_SECS);
+        assert_eq!(p.clock_steps_back(), (1, Some(ClockStep { from_ns: t0 + 503_000_000, to_ns: t0 })));
     }
 
     #[test]
@@ -514,5 +597,69 @@ mod tests {
         assert_eq!(a, run().0);
         assert_eq!(last.state, orr_msgs::STATE_RECOGNIZED);
         assert_eq!(last.object(), Some(2));
+    }
+    #[test]
+    fn a_clock_stepped_back_is_followed_so_cues_on_the_new_clock_are_accepted_and_old_ones_time_out() {
+        let mut p = Pipeline::new(&Config::default()).unwrap();
+        let t0 = 1_700_000_000_000_000_000_i64;
+        let tick_ns = 100_000_000;
+        let list =
+            ObjectList::from_objects(t0, &[Object::new(1, 0.5, 0.5, 0.04), Object::new(2, 1.5, 0.5, 0.04)]).unwrap();
+        p.on_objects(&list, t0).unwrap();
+        let mut now = t0;
+        for _ in 0..20 {
+            now += tick_ns;
+            p.on_cue(&Cue::point(now, 0, MODALITY_POINTING, 1.5, 0.5), now).unwrap();
+            p.tick(now);
+        }
+        assert_eq!(p.referents()[0].object(), Some(2));
+        // NTP sets the clock back by 30 s; the publisher, on the same clock, stamps with the new time.
+        let step_ns = 30_000_000_000;
+        let back = now + tick_ns - step_ns;
+        assert_eq!(p.on_cue(&Cue::point(back, 0, MODALITY_POINTING, 1.5, 0.5), back), Ok(()), "not stamp_backwards");
+        assert_eq!(p.clock_steps_back(), (1, Some(ClockStep { from_ns: now, to_ns: back })));
+        let (t, refs) = p.tick(back);
+        assert_eq!(t, back);
+        assert_eq!(refs[0].object(), Some(2), "recognition goes on through the step");
+        // An object list on the new clock replaces the old one (not stamp_backwards either).
+        p.on_objects(&ObjectList::from_objects(back, &[Object::new(1, 0.5, 0.5, 0.04)]).unwrap(), back).unwrap();
+        // The person stops pointing: the last cue times out 1 s later on the new clock, not 31 s later.
+        let mut idle_after = None;
+        for k in 1..=30_i64 {
+            let (_, refs) = p.tick(back + k * tick_ns);
+            if refs.first().is_none_or(|r| r.state == orr_msgs::STATE_IDLE) {
+                idle_after = Some(k);
+                break;
+            }
+        }
+        assert!(idle_after.is_some_and(|k| k <= 12), "idle {idle_after:?} ticks after the cue");
+    }
+    #[test]
+    fn a_clock_stepped_forward_keeps_the_cues_their_age_and_the_person_its_field() {
+        let run = |told: bool| {
+            let mut p = Pipeline::new(&Config::default()).unwrap();
+            let t0 = 1_700_000_000_000_000_000_i64;
+            let tick_ns = 100_000_000;
+            p.on_objects(&ObjectList::from_objects(t0, &[Object::new(2, 1.5, 0.5, 0.04)]).unwrap(), t0).unwrap();
+            let mut now = t0;
+            for _ in 0..20 {
+                now += tick_ns;
+                p.on_cue(&Cue::point(now, 0, MODALITY_POINTING, 1.5, 0.5), now).unwrap();
+                p.tick(now);
+            }
+            // The clock steps 60 s forward (more than person_forget_secs, 30 s) just before the next tick.
+            let step_ns = 60_000_000_000;
+            if told {
+                p.clock_stepped_forward(step_ns);
+            }
+            now += tick_ns + step_ns;
+            let (_, refs) = p.tick(now);
+            refs[0]
+        };
+        let told = run(true);
+        assert_eq!(told.state, orr_msgs::STATE_RECOGNIZED, "the cue of 100 ms ago still stimulates");
+        assert_eq!(told.object(), Some(2));
+        let untold = run(false);
+        assert_eq!(untold.state, orr_msgs::STATE_IDLE, "untold, the step looks like a 60 s pause: {untold:?}");
     }
 }

@@ -36,6 +36,8 @@ pub const TOPIC_FIELD: &str = "/orr/field";
 pub const TOPIC_SCENE: &str = "/orr/scene";
 /// Topic of the config changes applied while running (Foxglove parameters, SIGHUP).
 pub const TOPIC_CONFIG: &str = "/orr/config";
+/// Topic of the steps forward of the daemon's wall clock (which `replay` applies where they were).
+pub const TOPIC_CLOCK: &str = "/orr/clock";
 /// Name of the metadata record that holds the config.
 pub const METADATA_NAME: &str = "orr-daemon";
 
@@ -44,6 +46,7 @@ const OBJECTS_SCHEMA: &str = r#"{"title": "orr.ObjectListRecord", "type": "objec
 const TICK_SCHEMA: &str = r#"{"title": "orr.Tick", "type": "object", "description": "A recogniser tick: it ran at now_ns after the first `inputs` inputs (by seq)", "properties": {"tick": {"type": "integer"}, "now_ns": {"type": "integer"}, "inputs": {"type": "integer"}}}"#;
 pub(crate) const REFERENT_SCHEMA: &str = r#"{"title": "orr.Referent", "type": "object", "description": "orr::Referent.v2 as JSON; raw is the base64 of its bytes", "properties": {"raw": {"type": "string", "contentEncoding": "base64"}, "tick": {"type": "integer"}, "stamp_ns": {"type": "integer"}, "person_id": {"type": "integer"}, "state": {"type": "string"}, "object_id": {"type": ["integer", "null"]}, "label": {"type": ["string", "null"]}, "candidate_id": {"type": ["integer", "null"]}, "streak": {"type": "integer"}, "confidence": {"type": "number"}, "ambiguity": {"type": "number"}, "runner_up_id": {"type": ["integer", "null"]}, "peak_x_m": {"type": "number"}, "peak_y_m": {"type": "number"}, "peak_u": {"type": "number"}}}"#;
 const CONFIG_SCHEMA: &str = r#"{"title": "orr.ConfigChange", "type": "object", "description": "A config change applied between two ticks, after the first `seq` inputs: config is the whole new config as TOML", "properties": {"seq": {"type": "integer"}, "source": {"type": "string"}, "changed": {"type": "array", "items": {"type": "string"}}, "config": {"type": "string"}}}"#;
+const CLOCK_SCHEMA: &str = r#"{"title": "orr.ClockStep", "type": "object", "description": "The daemon's wall clock stepped forward by step_ns before its reading now_ns (told by CLOCK_MONOTONIC); everything the recogniser keeps in the clock's time moved on by the step", "properties": {"seq": {"type": "integer"}, "now_ns": {"type": "integer"}, "step_ns": {"type": "integer"}}}"#;
 pub(crate) const STATUS_SCHEMA: &str =
     r#"{"title": "orr.Status", "type": "object", "description": "orr::Status.v3 counters as JSON"}"#;
 
@@ -256,7 +259,7 @@ impl Recorder {
         metadata.insert("first_seq".to_owned(), self.seq.to_string());
         writer.write_metadata(&mcap::records::Metadata { name: METADATA_NAME.to_owned(), metadata })?;
         let mut channels = BTreeMap::new();
-        let specs: [(&'static str, &str, &str); 8] = [
+        let specs: [(&'static str, &str, &str); 9] = [
             (TOPIC_OBJECTS, "orr.ObjectListRecord", OBJECTS_SCHEMA),
             (TOPIC_CUES, "orr.CueRecord", CUE_SCHEMA),
             (TOPIC_TICKS, "orr.Tick", TICK_SCHEMA),
@@ -265,6 +268,7 @@ impl Recorder {
             (TOPIC_FIELD, foxglove::GRID_SCHEMA_NAME, foxglove::GRID_SCHEMA),
             (TOPIC_SCENE, foxglove::SCENE_SCHEMA_NAME, foxglove::SCENE_SCHEMA),
             (TOPIC_CONFIG, "orr.ConfigChange", CONFIG_SCHEMA),
+            (TOPIC_CLOCK, "orr.ClockStep", CLOCK_SCHEMA),
         ];
         for (topic, name, schema) in specs {
             let schema_id = writer.add_schema(name, "jsonschema", schema.as_bytes())?;
@@ -364,6 +368,12 @@ impl Recorder {
         let value = json!({"seq": self.seq, "source": source, "changed": changed, "config": config.to_toml_string()});
         self.seq += 1;
         self.write(TOPIC_CONFIG, now_ns, &value);
+    }
+
+    /// Records a step forward of the wall clock by `step_ns`, seen at the reading `now_ns`, after the inputs
+    /// recorded so far.
+    pub fn clock_step(&mut self, now_ns: i64, step_ns: i64) {
+        self.write(TOPIC_CLOCK, now_ns, &json!({"seq": self.seq, "now_ns": now_ns, "step_ns": step_ns}));
     }
 
     /// Records the status counters.

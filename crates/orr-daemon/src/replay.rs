@@ -15,7 +15,9 @@ use serde_json::Value;
 
 use crate::config::Config;
 use crate::pipeline::{Pipeline, Rejection};
-use crate::record::{METADATA_NAME, TOPIC_CONFIG, TOPIC_CUES, TOPIC_OBJECTS, TOPIC_REFERENTS, TOPIC_TICKS};
+use crate::record::{
+    METADATA_NAME, TOPIC_CLOCK, TOPIC_CONFIG, TOPIC_CUES, TOPIC_OBJECTS, TOPIC_REFERENTS, TOPIC_TICKS,
+};
 
 /// What a replay found.
 #[derive(Debug, Default, Clone, PartialEq)]
@@ -140,7 +142,7 @@ fn replay_file(
             }
         };
         let topic = message.channel.topic.as_str();
-        if ![TOPIC_CUES, TOPIC_OBJECTS, TOPIC_TICKS, TOPIC_REFERENTS, TOPIC_CONFIG].contains(&topic) {
+        if ![TOPIC_CUES, TOPIC_OBJECTS, TOPIC_TICKS, TOPIC_REFERENTS, TOPIC_CONFIG, TOPIC_CLOCK].contains(&topic) {
             continue;
         }
         let v: Value =
@@ -171,6 +173,7 @@ fn replay_file(
                     report.mismatch(format!("config change {}: recorded as applied, refused now: {e}", v["seq"]));
                 }
             }
+            TOPIC_CLOCK => p.clock_stepped_forward(v["step_ns"].as_i64().context("a clock step has no step_ns")?),
             TOPIC_TICKS => {
                 for r in pending.drain(..) {
                     report.mismatch(format!(

@@ -26,6 +26,11 @@ use crate::ratelimit::{RejectLog, Source};
 use crate::reconfigure::{Change, ChangeQueue, Changes, Reload};
 use crate::record::Recorder;
 
+/// The least jump of `CLOCK_REALTIME` ahead of `CLOCK_MONOTONIC` between two readings that is taken for a step
+/// forward of the wall clock: readings are milliseconds apart, and slewing (at most 500 ppm) moves the clocks
+/// apart by microseconds in that time; a smaller step is simply followed, as the time passing.
+pub const CLOCK_STEP_FORWARD_MIN: Duration = Duration::from_millis(100);
+
 /// How often one reason may be logged.
 const REJECT_LOG_PERIOD: Duration = Duration::from_secs(5);
 
@@ -430,6 +435,73 @@ struct Service<'p> {
     publish_errors: u64,
     tuning: Tuning,
     started: Instant,
+    clock: ClockWatch,
+}
+
+/// The daemon's reading of the wall clock, and its steps. `CLOCK_REALTIME` minus `CLOCK_MONOTONIC` (the time
+/// since the start) stays put while the clock runs; a jump of it is a step of the wall clock. A step back the
+/// pipeline tells from the readings alone (and follows, deterministically in the recorded times); a step forward
+/// looks like a pause to it, so the watch tells it ([`read_clock`]), and the recording keeps it for the replay.
+struct ClockWatch {
+    started: Instant,
+    /// `CLOCK_REALTIME` minus the monotonic time since the start, at the last reading, ns.
+    offset_ns: i128,
+    steps_back_logged: u64,
+}
+
+impl ClockWatch {
+    fn new(started: Instant) -> Self {
+        let mut watch = Self { started, offset_ns: 0, steps_back_logged: 0 };
+        watch.read();
+        watch
+    }
+
+    /// Reads `CLOCK_REALTIME`: the reading, and how far the clock stepped forward since the last reading if it did
+    /// by more than [`CLOCK_STEP_FORWARD_MIN`].
+    fn read(&mut self) -> (i64, Option<i64>) {
+        let t_ns = realtime_ns();
+        let offset_ns = i128::from(t_ns) - i128::try_from(self.started.elapsed().as_nanos()).unwrap_or(i128::MAX);
+        let jump_ns = offset_ns - std::mem::replace(&mut self.offset_ns, offset_ns);
+        let min_ns = i128::try_from(CLOCK_STEP_FORWARD_MIN.as_nanos()).unwrap_or(i128::MAX);
+        (t_ns, (jump_ns > min_ns).then(|| i64::try_from(jump_ns).unwrap_or(i64::MAX)))
+    }
+
+    /// Logs the steps back the pipeline followed since the last call.
+    fn log_steps_back(&mut self, pipeline: &Pipeline) {
+        let (steps_back, last) = pipeline.clock_steps_back();
+        if steps_back > self.steps_back_logged {
+            self.steps_back_logged = steps_back;
+            if let Some(step) = last {
+                tracing::warn!(
+                    from_ns = step.from_ns,
+                    to_ns = step.to_ns,
+                    steps_back,
+                    "the wall clock (CLOCK_REALTIME) stepped back by {:.3} s: the daemon's time follows it and its \
+                     cues keep their age; cues stamped before the step and received after it are rejected as \
+                     stamp_in_future",
+                    (i128::from(step.from_ns) - i128::from(step.to_ns)) as f64 * 1e-9
+                );
+            }
+        }
+    }
+}
+
+/// Reads the daemon's clock for the pipeline (every receive, tick and status time comes from here): a step
+/// forward seen by the [`ClockWatch`] is handed to the pipeline before the reading is used, recorded (so a replay
+/// does the same at the same place) and logged.
+fn read_clock(clock: &mut ClockWatch, pipeline: &mut Pipeline, recorder: &mut Option<Recorder>) -> i64 {
+    let (t_ns, forward) = clock.read();
+    if let Some(step_ns) = forward {
+        pipeline.clock_stepped_forward(step_ns);
+        record(recorder, |rec| rec.clock_step(t_ns, step_ns));
+        tracing::warn!(
+            to_ns = t_ns,
+            "the wall clock (CLOCK_REALTIME) stepped forward by {:.3} s: the daemon's time follows it and its cues \
+             keep their age; cues stamped before the step and received after it are rejected as stamp_stale",
+            step_ns as f64 * 1e-9
+        );
+    }
+    t_ns
 }
 
 impl<'p> Service<'p> {
@@ -455,6 +527,7 @@ impl<'p> Service<'p> {
             publish_errors: 0,
             tuning,
             started,
+            clock: ClockWatch::new(started),
             pipeline,
         }
     }
@@ -474,12 +547,13 @@ impl<'p> Service<'p> {
         if self.ticker.is_due(interval_fired, Instant::now()) {
             self.tick();
         }
+        self.clock.log_steps_back(&self.pipeline);
         self.run_periodic_jobs(Instant::now());
     }
 
     fn receive_inputs(&mut self) {
         drain(&self.ports.object_sub, "object lists", |list| {
-            let recv_ns = realtime_ns();
+            let recv_ns = read_clock(&mut self.clock, &mut self.pipeline, &mut self.recorder);
             let outcome = self.pipeline.on_objects(&list, recv_ns);
             if let Err(r) = &outcome {
                 self.reject_log.warn(r.reason, Source::Objects, &r.detail);
@@ -487,7 +561,7 @@ impl<'p> Service<'p> {
             record(&mut self.recorder, |rec| rec.objects(&list, recv_ns, &outcome));
         });
         drain(&self.ports.cue_sub, "cues", |cue| {
-            let recv_ns = realtime_ns();
+            let recv_ns = read_clock(&mut self.clock, &mut self.pipeline, &mut self.recorder);
             let outcome = self.pipeline.on_cue(&cue, recv_ns);
             match &outcome {
                 Ok(()) => self.ticker.cue_accepted(),
@@ -528,7 +602,8 @@ impl<'p> Service<'p> {
             .collect();
         tracing::info!(source = change.source.name(), ?changed, "config changed");
         let (config, changed, source) = (&change.config, &change.changed, change.source.name());
-        record(&mut self.recorder, |rec| rec.config_change(realtime_ns(), config, changed, source));
+        let now_ns = read_clock(&mut self.clock, &mut self.pipeline, &mut self.recorder);
+        record(&mut self.recorder, |rec| rec.config_change(now_ns, config, changed, source));
         if let Some(live) = &self.tuning.live {
             live.announce(change);
         }
@@ -539,7 +614,8 @@ impl<'p> Service<'p> {
         if self.ticker.start(Instant::now()) {
             self.pipeline.status_mut().tick_overruns += 1;
         }
-        let (now_ns, refs) = self.pipeline.tick(realtime_ns());
+        let now_ns = read_clock(&mut self.clock, &mut self.pipeline, &mut self.recorder);
+        let (now_ns, refs) = self.pipeline.tick(now_ns);
         let refs: Vec<Referent> = refs.to_vec();
         let tick = self.pipeline.tick_count();
         for r in &refs {

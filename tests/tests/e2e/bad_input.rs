@@ -255,9 +255,13 @@ fn stamps_in_the_future_stale_or_going_backwards_are_rejected() {
     let rest_u = Config::default().recognizer.field.h as f32;
     let field = p.recognizer().field(2).expect("person 2 is tracked");
     assert!(field.u().iter().any(|&u| u > rest_u), "a cue as old as the timeout stimulates");
-    // The daemon's own clock stepping back: the tick time is held at the last one.
-    let (held, _) = p.tick(T0 - 10 * TICK);
+    // The daemon's own clock moving back by less than CLOCK_STEP_BACK_MIN_NS (1 ms): the tick time is held at the
+    // last one; stepping back further: the daemon follows the clock (docs/RELIABILITY.md, "The wall clock steps").
+    let (held, _) = p.tick(T0 - 500_000);
     assert_eq!(held, T0);
+    let (followed, _) = p.tick(T0 - 10 * TICK);
+    assert_eq!(followed, T0 - 10 * TICK);
+    assert_eq!(p.clock_steps_back().0, 1);
 }
 
 #[test]

@@ -4,6 +4,7 @@
 
 mod bad_input;
 mod cli;
+mod clock;
 mod disk;
 mod event_mode;
 mod faults;

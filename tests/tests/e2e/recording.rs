@@ -61,6 +61,7 @@ fn sigterm_leaves_a_valid_mcap_file() {
     assert_eq!(
         topics,
         [
+            "/orr/clock",
             "/orr/config",
             "/orr/cues",
             "/orr/field",

@@ -440,3 +440,29 @@ fn a_habituating_memory_lets_a_held_peak_go_sooner_than_a_preshaping_one() {
     let preshaping = switch_ticks(0.2).unwrap_or(61);
     assert!(habituating < preshaping, "habituating {habituating} ticks, preshaping {preshaping}");
 }
+
+#[test]
+fn a_shifted_clock_keeps_every_cue_its_age_and_changes_nothing_else() {
+    let mut rec = recognizer(false);
+    let a = centre(&rec, 1);
+    ticks_to_recognise(&mut rec, &[(POINTING, a)], 1, 10).unwrap();
+    let mut twin = recognizer(false);
+    ticks_to_recognise(&mut twin, &[(POINTING, a)], 1, 10).unwrap();
+    // The caller's clock is set back by 60 s: without the shift every cue on the new clock would be older than the
+    // last one (StampBackwards) and the old cues would outlive their timeout by 60 s.
+    let back_ns = -60_000_000_000;
+    let now = rec.now_ns();
+    rec.shift_clock(back_ns);
+    assert_eq!(rec.now_ns(), now + back_ns);
+    assert!(rec.observe(Cue::point(POINTING, a.0, a.1).at(now + back_ns)).is_ok(), "a cue on the new clock is new");
+    twin.observe(Cue::point(POINTING, a.0, a.1).at(now)).unwrap();
+    // The same ticks, 60 s apart: the same referents (but for their stamps), and the cue times out after 1 s on
+    // both clocks.
+    for k in 1..=15 {
+        let dt = k * 100_000_000;
+        let (r, t) = (rec.step_at(now + back_ns + dt).unwrap()[0], twin.step_at(now + dt).unwrap()[0]);
+        assert_eq!(r.stamp_ns, t.stamp_ns + back_ns);
+        assert_eq!((r.state, r.object_id, r.confidence), (t.state, t.object_id, t.confidence), "tick {k}");
+    }
+    assert_eq!(rec.referents()[0].state, State::Idle, "the cue timed out on the new clock too");
+}
