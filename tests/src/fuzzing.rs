@@ -66,7 +66,9 @@ fn check_wire_referents(refs: &[orr_msgs::Referent], now_ns: i64) {
 /// - tag `% 4 == 0`: a `Cue` (the next 80 bytes, zero-padded at the end of the input);
 /// - tag `% 4 == 1`: an `ObjectList` (the next 4112 bytes, zero-padded);
 /// - tag `% 4 == 2`: a tick;
-/// - tag `% 4 == 3`: the daemon's clock jumps by the next byte's value in 10 ms (or back, tag bit 2).
+/// - tag `% 4 == 3`: the daemon's clock jumps by the next byte's value in 10 ms (or back, tag bit 2); a jump
+///   forward with tag bit 3 is told to the pipeline as a step (`Pipeline::clock_stepped_forward`, as the service
+///   does when `CLOCK_MONOTONIC` shows it), otherwise it is a pause.
 ///
 /// With tag bit 7 set, the message's stamp is rewritten to lie within the last 2.55 s of the clock (so that
 /// the fuzzer also reaches the paths after the stamp checks). Every message is received 1 ms after the last.
@@ -147,7 +149,14 @@ pub fn ingest(data: &[u8]) {
             _ => {
                 let step = i64::from(data.get(at).copied().unwrap_or(0)) * 10_000_000;
                 at += 1;
-                now = if tag & 4 != 0 { now - step } else { now + step };
+                if tag & 4 != 0 {
+                    now -= step;
+                } else {
+                    if tag & 8 != 0 {
+                        pipeline.clock_stepped_forward(step);
+                    }
+                    now += step;
+                }
             }
         }
         check_counters(pipeline.status());

@@ -266,6 +266,11 @@ fn a_recording_directory_made_unwritable_stops_the_next_segment_until_it_is_writ
     let set_mode = |mode: u32| {
         std::fs::set_permissions(&dir, std::fs::Permissions::from_mode(mode)).expect("chmod the directory");
     };
+    // The file being written made read-only: nothing changes (permissions are checked when a file is opened).
+    std::fs::set_permissions(&recording, std::fs::Permissions::from_mode(0o444)).expect("chmod the file");
+    let ticks = status_where(&peer, &daemon, "any", |_| true).ticks;
+    let unchanged = status_where(&peer, &daemon, "15 more ticks", |s| s.ticks > ticks + 15);
+    assert_eq!(unchanged.recording(), Some(RecordingState::Recording), "a read-only file being written goes on");
     set_mode(0o555);
     let stopped = status_where(&peer, &daemon, "a write error", state_is(RecordingState::WriteError));
     recognise(&peer, &daemon, 1.5, 3);
