@@ -4,6 +4,8 @@
 
 mod bad_input;
 mod cli;
+mod clock;
+mod disk;
 mod event_mode;
 mod faults;
 mod fuzz_regressions;
