@@ -17,25 +17,21 @@ pub const TOOLS: [&str; 5] = ["useradd", "userdel", "unshare", "nsenter", "mount
 /// `false`.
 ///
 /// # Panics
-/// Instead of skipping when `CI=true`, so that CI cannot pass without running it.
+/// Instead of skipping under `CI=true` or `ORR_REQUIRE_ROOT=1` ([`crate::required`]), so that CI cannot pass
+/// without running it.
 pub fn root_or_skip(test: &str) -> bool {
     // SAFETY: geteuid cannot fail.
-    let root = unsafe { libc::geteuid() } == 0;
+    let euid = unsafe { libc::geteuid() };
     let missing: Vec<&str> = TOOLS.iter().copied().filter(|tool| !on_path(tool)).collect();
-    if root && missing.is_empty() {
-        return true;
-    }
-    let reason = format!(
-        "{test} needs root (to create users, a mount namespace and tmpfs mounts; running as uid {}) and {}",
-        // SAFETY: as above.
-        unsafe { libc::geteuid() },
-        if missing.is_empty() { "has its tools".to_owned() } else { format!("lacks {}", missing.join(", ")) }
-    );
-    if std::env::var_os("CI").is_some_and(|v| v == "true") {
-        panic!("CI=true but {reason}");
-    }
-    println!("skipped: {reason}");
-    false
+    let found = if euid == 0 && missing.is_empty() {
+        Ok(())
+    } else {
+        Err(format!(
+            "{test} needs root (to create users, a mount namespace and tmpfs mounts; running as uid {euid}) and {}",
+            if missing.is_empty() { "has its tools".to_owned() } else { format!("lacks {}", missing.join(", ")) }
+        ))
+    };
+    crate::or_skip("ROOT", found).is_some()
 }
 
 fn on_path(tool: &str) -> bool {
@@ -138,16 +134,31 @@ impl Namespace {
         Self { holder }
     }
 
-    /// `program` run inside the namespace, as `user` if given (else as root): `nsenter --mount=... [--setuid U
-    /// --setgid G] -- program`. Paths must be absolute (entering the namespace changes to its root).
+    /// The program and arguments that run a program inside the namespace, as `user` if given (else as root):
+    /// `nsenter --mount=... [--setuid U --setgid G] --`, which `exec`s the program it is given next (entering
+    /// the namespace changes to its root, so paths must be absolute).
+    #[must_use]
+    pub fn wrapper(&self, user: Option<&TestUser>) -> Vec<String> {
+        let mut wrapper = vec!["nsenter".to_owned(), format!("--mount=/proc/{}/ns/mnt", self.holder.id())];
+        if let Some(user) = user {
+            wrapper.extend(["--setuid".to_owned(), user.uid.to_string(), "--setgid".to_owned(), user.gid.to_string()]);
+        }
+        wrapper.push("--".to_owned());
+        wrapper
+    }
+
+    /// [`Namespace::wrapper`] as a [`crate::Launch`] for [`crate::Daemon::start_with`].
+    #[must_use]
+    pub fn launch(&self, user: Option<&TestUser>) -> crate::Launch {
+        crate::Launch { wrapper: self.wrapper(user), env: Vec::new() }
+    }
+
+    /// `program` run inside the namespace, as `user` if given (else as root), see [`Namespace::wrapper`].
     #[must_use]
     pub fn command(&self, program: &Path, user: Option<&TestUser>) -> Command {
-        let mut command = Command::new("nsenter");
-        command.arg(format!("--mount=/proc/{}/ns/mnt", self.holder.id()));
-        if let Some(user) = user {
-            command.args(["--setuid", &user.uid.to_string(), "--setgid", &user.gid.to_string()]);
-        }
-        command.arg("--").arg(program);
+        let wrapper = self.wrapper(user);
+        let mut command = Command::new(&wrapper[0]);
+        command.args(&wrapper[1..]).arg(program);
         command
     }
 

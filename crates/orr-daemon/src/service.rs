@@ -13,7 +13,9 @@ use iceoryx2::port::publisher::Publisher;
 use iceoryx2::port::subscriber::Subscriber;
 use iceoryx2::prelude::*;
 use iceoryx2::waitset::WaitSetRunResult;
-use orr_msgs::{Cue, FieldInfo, ObjectList, OpenServices, Referent, STATE_RECOGNIZED, Services, Status};
+use orr_msgs::{
+    Cue, FieldInfo, ObjectList, OpenServices, RecordingState, Referent, STATE_RECOGNIZED, Services, Status,
+};
 
 use crate::clock::realtime_ns;
 use crate::config::{Config, TickMode};
@@ -23,6 +25,11 @@ use crate::pipeline::{CueView, Pipeline};
 use crate::ratelimit::{RejectLog, Source};
 use crate::reconfigure::{Change, ChangeQueue, Changes, Reload};
 use crate::record::Recorder;
+
+/// The least jump of `CLOCK_REALTIME` ahead of `CLOCK_MONOTONIC` between two readings that is taken for a step
+/// forward of the wall clock: readings are milliseconds apart, and slewing (at most 500 ppm) moves the clocks
+/// apart by microseconds in that time; a smaller step is simply followed, as the time passing.
+pub const CLOCK_STEP_FORWARD_MIN: Duration = Duration::from_millis(100);
 
 /// How often one reason may be logged.
 const REJECT_LOG_PERIOD: Duration = Duration::from_secs(5);
@@ -431,6 +438,73 @@ struct Service<'p> {
     publish_errors: u64,
     tuning: Tuning,
     started: Instant,
+    clock: ClockWatch,
+}
+
+/// The daemon's reading of the wall clock, and its steps. `CLOCK_REALTIME` minus `CLOCK_MONOTONIC` (the time
+/// since the start) stays put while the clock runs; a jump of it is a step of the wall clock. A step back the
+/// pipeline tells from the readings alone (and follows, deterministically in the recorded times); a step forward
+/// looks like a pause to it, so the watch tells it ([`read_clock`]), and the recording keeps it for the replay.
+struct ClockWatch {
+    started: Instant,
+    /// `CLOCK_REALTIME` minus the monotonic time since the start, at the last reading, ns.
+    offset_ns: i128,
+    steps_back_logged: u64,
+}
+
+impl ClockWatch {
+    fn new(started: Instant) -> Self {
+        let mut watch = Self { started, offset_ns: 0, steps_back_logged: 0 };
+        watch.read();
+        watch
+    }
+
+    /// Reads `CLOCK_REALTIME`: the reading, and how far the clock stepped forward since the last reading if it did
+    /// by more than [`CLOCK_STEP_FORWARD_MIN`].
+    fn read(&mut self) -> (i64, Option<i64>) {
+        let t_ns = realtime_ns();
+        let offset_ns = i128::from(t_ns) - i128::try_from(self.started.elapsed().as_nanos()).unwrap_or(i128::MAX);
+        let jump_ns = offset_ns - std::mem::replace(&mut self.offset_ns, offset_ns);
+        let min_ns = i128::try_from(CLOCK_STEP_FORWARD_MIN.as_nanos()).unwrap_or(i128::MAX);
+        (t_ns, (jump_ns > min_ns).then(|| i64::try_from(jump_ns).unwrap_or(i64::MAX)))
+    }
+
+    /// Logs the steps back the pipeline followed since the last call.
+    fn log_steps_back(&mut self, pipeline: &Pipeline) {
+        let (steps_back, last) = pipeline.clock_steps_back();
+        if steps_back > self.steps_back_logged {
+            self.steps_back_logged = steps_back;
+            if let Some(step) = last {
+                tracing::warn!(
+                    from_ns = step.from_ns,
+                    to_ns = step.to_ns,
+                    steps_back,
+                    "the wall clock (CLOCK_REALTIME) stepped back by {:.3} s: the daemon's time follows it and its \
+                     cues keep their age; cues stamped before the step and received after it are rejected as \
+                     stamp_in_future",
+                    (i128::from(step.from_ns) - i128::from(step.to_ns)) as f64 * 1e-9
+                );
+            }
+        }
+    }
+}
+
+/// Reads the daemon's clock for the pipeline (every receive, tick and status time comes from here): a step
+/// forward seen by the [`ClockWatch`] is handed to the pipeline before the reading is used, recorded (so a replay
+/// does the same at the same place) and logged.
+fn read_clock(clock: &mut ClockWatch, pipeline: &mut Pipeline, recorder: &mut Option<Recorder>) -> i64 {
+    let (t_ns, forward) = clock.read();
+    if let Some(step_ns) = forward {
+        pipeline.clock_stepped_forward(step_ns);
+        record(recorder, |rec| rec.clock_step(t_ns, step_ns));
+        tracing::warn!(
+            to_ns = t_ns,
+            "the wall clock (CLOCK_REALTIME) stepped forward by {:.3} s: the daemon's time follows it and its cues \
+             keep their age; cues stamped before the step and received after it are rejected as stamp_stale",
+            step_ns as f64 * 1e-9
+        );
+    }
+    t_ns
 }
 
 impl<'p> Service<'p> {
@@ -456,6 +530,7 @@ impl<'p> Service<'p> {
             publish_errors: 0,
             tuning,
             started,
+            clock: ClockWatch::new(started),
             pipeline,
         }
     }
@@ -475,12 +550,13 @@ impl<'p> Service<'p> {
         if self.ticker.is_due(interval_fired, Instant::now()) {
             self.tick();
         }
+        self.clock.log_steps_back(&self.pipeline);
         self.run_periodic_jobs(Instant::now());
     }
 
     fn receive_inputs(&mut self) {
         drain(&self.ports.object_sub, "object lists", |list| {
-            let recv_ns = realtime_ns();
+            let recv_ns = read_clock(&mut self.clock, &mut self.pipeline, &mut self.recorder);
             let outcome = self.pipeline.on_objects(&list, recv_ns);
             if let Err(r) = &outcome {
                 self.reject_log.warn(r.reason, Source::Objects, &r.detail);
@@ -488,7 +564,7 @@ impl<'p> Service<'p> {
             record(&mut self.recorder, |rec| rec.objects(&list, recv_ns, &outcome));
         });
         drain(&self.ports.cue_sub, "cues", |cue| {
-            let recv_ns = realtime_ns();
+            let recv_ns = read_clock(&mut self.clock, &mut self.pipeline, &mut self.recorder);
             let outcome = self.pipeline.on_cue(&cue, recv_ns);
             match &outcome {
                 Ok(()) => self.ticker.cue_accepted(),
@@ -529,7 +605,8 @@ impl<'p> Service<'p> {
             .collect();
         tracing::info!(source = change.source.name(), ?changed, "config changed");
         let (config, changed, source) = (&change.config, &change.changed, change.source.name());
-        record(&mut self.recorder, |rec| rec.config_change(realtime_ns(), config, changed, source));
+        let now_ns = read_clock(&mut self.clock, &mut self.pipeline, &mut self.recorder);
+        record(&mut self.recorder, |rec| rec.config_change(now_ns, config, changed, source));
         if let Some(live) = &self.tuning.live {
             live.announce(change);
         }
@@ -540,7 +617,8 @@ impl<'p> Service<'p> {
         if self.ticker.start(Instant::now()) {
             self.pipeline.status_mut().tick_overruns += 1;
         }
-        let (now_ns, refs) = self.pipeline.tick(realtime_ns());
+        let now_ns = read_clock(&mut self.clock, &mut self.pipeline, &mut self.recorder);
+        let (now_ns, refs) = self.pipeline.tick(now_ns);
         let refs: Vec<Referent> = refs.to_vec();
         let tick = self.pipeline.tick_count();
         for r in &refs {
@@ -623,6 +701,7 @@ impl<'p> Service<'p> {
                 overruns = s.tick_overruns,
                 publish_errors = self.publish_errors,
                 live_dropped = self.tuning.live.as_ref().map_or(0, LiveServer::dropped),
+                recording = self.recorder.as_ref().map_or(RecordingState::Off, Recorder::state).name(),
                 "summary"
             );
         }
@@ -630,11 +709,14 @@ impl<'p> Service<'p> {
 
     /// Publishes and records the counters, stamped now.
     fn publish_status(&mut self) {
+        let recording = self.recorder.as_ref().map(|r| (r.state(), r.segment()));
         let s = {
             let s = self.pipeline.status_mut();
             s.stamp_ns = realtime_ns();
             s.uptime_ns = u64::try_from(self.started.elapsed().as_nanos()).unwrap_or(u64::MAX);
             s.live_dropped = self.tuning.live.as_ref().map_or(0, LiveServer::dropped);
+            s.recording_state = recording.map_or(RecordingState::Off, |(state, _)| state).value();
+            s.recording_segment = recording.map_or(0, |(_, segment)| segment);
             *s
         };
         if let Err(e) = self.ports.status_pub.send_copy(s) {
@@ -666,11 +748,11 @@ impl<'p> Service<'p> {
     }
 }
 
-/// Runs one recording step; a write error stops the recording (with a log line), never the service.
-fn record(recorder: &mut Option<Recorder>, step: impl FnOnce(&mut Recorder) -> anyhow::Result<()>) {
-    if let Some(Err(e)) = recorder.as_mut().map(step) {
-        tracing::error!("recording stopped after a write error: {e:#}");
-        *recorder = None;
+/// Runs one recording step, if there is a recording (a write fault stops the recording inside the
+/// [`Recorder`], never the service).
+fn record(recorder: &mut Option<Recorder>, step: impl FnOnce(&mut Recorder)) {
+    if let Some(rec) = recorder.as_mut() {
+        step(rec);
     }
 }
 

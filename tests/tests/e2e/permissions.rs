@@ -1,12 +1,12 @@
 //! Who may talk to the daemon: with iceoryx2 0.10 a service's files are readable and writable by the user that
 //! created them only, so the daemon's services are its user's. Real processes of system users created by the
 //! test (`orr_tests::isolation`), in a private mount namespace (its own `/dev/shm` and `/tmp`); they need root,
-//! skip without it, and fail under `CI=true`.
+//! skip without it, and fail under `CI=true` or `ORR_REQUIRE_ROOT=1`.
 
 use std::time::Duration;
 
 use orr_tests::isolation::{Namespace, TestUser, root_or_skip};
-use orr_tests::{Daemon, TIMEOUT, daemon_bin, unique_prefix, wait_until};
+use orr_tests::{Daemon, TIMEOUT, unique_prefix, wait_until};
 
 use crate::shm::run_peer;
 use crate::tmp_dir;
@@ -20,7 +20,7 @@ fn only_the_daemons_user_talks(test: &str, setup: impl Fn(&TestUser) -> String, 
     let member = group_member.then(|| TestUser::create(&format!("{test}g"), Some(&daemon_user.name)));
     let prefix = unique_prefix(&format!("perm-{test}"));
     let ns = Namespace::new("32m", &setup(&daemon_user));
-    let mut daemon = Daemon::start_with(ns.command(&daemon_bin(), Some(&daemon_user)), &prefix, &[], &tmp_dir());
+    let mut daemon = Daemon::start_with(&prefix, &[], &tmp_dir(), &ns.launch(Some(&daemon_user)));
     let running = wait_until(TIMEOUT, || daemon.log_text().contains("orr-daemon running") || !daemon.is_running());
     assert!(running && daemon.is_running(), "the daemon did not start:\n{}", daemon.log_text());
 

@@ -1,14 +1,14 @@
 //! Shared-memory faults with real processes: a full `/dev/shm` (a small tmpfs in a private mount namespace) at
 //! start and while running, a service of the same name left by another user, and peers that die holding loans.
 //! The first three need root (users, namespaces, tmpfs mounts; see `orr_tests::isolation`): they skip without it,
-//! and fail under `CI=true`.
+//! and fail under `CI=true` or `ORR_REQUIRE_ROOT=1`.
 
 use std::collections::HashMap;
 use std::time::Duration;
 
 use orr_msgs::{Cue, MODALITY_POINTING, Referent, STATE_RECOGNIZED};
 use orr_tests::isolation::{Namespace, TestUser, root_or_skip};
-use orr_tests::{Daemon, Peer, PeerProcess, TIMEOUT, count_nodes, daemon_bin, now_ns, unique_prefix, wait_until};
+use orr_tests::{Daemon, Peer, PeerProcess, TIMEOUT, count_nodes, now_ns, unique_prefix, wait_until};
 
 use crate::{peer_bin, three_objects, tmp_dir};
 
@@ -42,7 +42,7 @@ fn a_full_dev_shm_is_refused_before_anything_is_created() {
     let prefix = unique_prefix("shm-full");
     // 64 KiB: far less than the daemon's services take.
     let ns = Namespace::new("64k", "true");
-    let mut daemon = Daemon::start_with(ns.command(&daemon_bin(), None), &prefix, &[], &tmp_dir());
+    let mut daemon = Daemon::start_with(&prefix, &[], &tmp_dir(), &ns.launch(None));
     let status = daemon.wait_exit(TIMEOUT).expect("the daemon exits by itself");
     let log = daemon.log_text();
     // Exit code 1, not a signal (before this issue: SIGBUS, "Bus error", half of the services created).
@@ -63,7 +63,7 @@ fn a_full_dev_shm_is_refused_before_anything_is_created() {
     // Room for the requirement and the test's peer (its publishers' segments take about 1 MiB): the daemon
     // starts, alone takes up no more than it asked for, and recognises.
     let ns = Namespace::new(&format!("{}k", required.div_ceil(1024) + 4096), "true");
-    let mut daemon = Daemon::start_with(ns.command(&daemon_bin(), None), &prefix, &[], &tmp_dir());
+    let mut daemon = Daemon::start_with(&prefix, &[], &tmp_dir(), &ns.launch(None));
     wait_running(&mut daemon);
     let used: u64 = ns.files("/dev/shm").iter().map(|f| f.2).sum();
     eprintln!("the daemon alone: {used} bytes in /dev/shm, required {required}");
@@ -80,7 +80,7 @@ fn a_dev_shm_that_fills_while_running_ends_the_daemon_with_a_message_and_exit_1(
     }
     let prefix = unique_prefix("shm-fills");
     let ns = Namespace::new("8m", "true");
-    let mut daemon = Daemon::start_with(ns.command(&daemon_bin(), None), &prefix, &[], &tmp_dir());
+    let mut daemon = Daemon::start_with(&prefix, &[], &tmp_dir(), &ns.launch(None));
     wait_running(&mut daemon);
     // A reader that never reads (it keeps up to 64 referents, so the daemon's publisher must write samples in
     // pages it has not touched yet) and a person tracked, so that a referent goes out every tick.
@@ -106,7 +106,7 @@ fn a_dev_shm_that_fills_while_running_ends_the_daemon_with_a_message_and_exit_1(
     driver.kill();
     // Room again: the restarted daemon removes what the dead one left and recognises.
     std::fs::remove_file(ns.path(filler)).expect("removing the filler");
-    let mut daemon = Daemon::start_with(ns.command(&daemon_bin(), None), &prefix, &[], &tmp_dir());
+    let mut daemon = Daemon::start_with(&prefix, &[], &tmp_dir(), &ns.launch(None));
     wait_running(&mut daemon);
     let (code, out) = run_peer(&ns, None, &prefix, "talker", &["talk", "10", "0.5", "0.5"]);
     assert_eq!((code, out.get("recognized").map(String::as_str)), (Some(0), Some("1")), "{}", daemon.log_text());
@@ -129,7 +129,7 @@ fn a_service_left_by_another_user_is_refused_naming_the_service_the_cause_and_th
     let theirs = ns.files("/tmp/iceoryx2/services");
     assert!(!theirs.is_empty() && theirs.iter().all(|f| f.1 == other.uid), "{theirs:?}");
 
-    let mut daemon = Daemon::start_with(ns.command(&daemon_bin(), Some(&daemon_user)), &prefix, &[], &tmp_dir());
+    let mut daemon = Daemon::start_with(&prefix, &[], &tmp_dir(), &ns.launch(Some(&daemon_user)));
     let status = daemon.wait_exit(TIMEOUT).expect("the daemon exits by itself");
     let log = daemon.log_text();
     eprintln!("{log}");
