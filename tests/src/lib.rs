@@ -459,6 +459,18 @@ impl PeerProcess {
         self.child.as_ref().expect("running").id()
     }
 
+    /// SIGTERM (it removes its own node and ports) and wait.
+    pub fn terminate(&mut self) {
+        if let Some(mut child) = self.child.take() {
+            let pid = libc::pid_t::try_from(child.id()).expect("pid");
+            // SAFETY: kill(2) on our own child.
+            unsafe {
+                libc::kill(pid, libc::SIGTERM);
+            }
+            let _ = child.wait();
+        }
+    }
+
     /// SIGKILL (no chance to clean up) and wait.
     pub fn kill(&mut self) {
         if let Some(mut child) = self.child.take() {

@@ -159,7 +159,7 @@ fn peers_killed_holding_loans_leave_the_daemons_ports_usable() {
     peer.wait_ready(&daemon);
     peer.send_objects(three_objects(now_ns()));
     // Person 1 at 20 Hz from another process, so that referents go out every tick.
-    let _driver =
+    let mut driver =
         PeerProcess::start(&peer_bin(), &prefix, &format!("{prefix}-drv"), &["cues", "20", "1", "1", "1.5", "0.5"]);
     // Three rounds of eight peers that each hold two received referents (the subscriber's borrowed samples), a
     // loaned cue and a loaned object list, and are SIGKILLed: 24 subscribers and 48 publishers in all, more than
@@ -190,11 +190,15 @@ fn peers_killed_holding_loans_leave_the_daemons_ports_usable() {
     assert!(ticks.len() >= 10, "{} ticks seen", ticks.len());
     assert!(ticks.windows(2).all(|w| w[1] == w[0] + 1), "a tick was skipped: {ticks:?}");
     assert!(seen.iter().chain(&seen_more).any(|r| recognized(r, 1, 3)), "the driver's person is recognised");
-    let _late =
+    let mut late =
         PeerProcess::start(&peer_bin(), &prefix, &format!("{prefix}-late"), &["cues", "20", "2", "1", "1.0", "0.5"]);
     let (ok, _) = peer.drive_until(TIMEOUT, point_at_1, |r| recognized(r, 2, 2));
     assert!(ok, "a publisher started after the kills is heard\n{}", daemon.log_text());
     let status = peer.wait_status(TIMEOUT, |_| true).expect("status");
     assert_eq!(status.rejected_total, 0, "{status:?}");
+    // The living peers stop cleanly, so that nothing of this test outlives it.
+    late.terminate();
+    driver.terminate();
     assert!(daemon.terminate().success(), "{}", daemon.log_text());
+    assert_eq!(count_nodes(|name, _| name.is_some_and(|n| n.starts_with(&prefix))), (0, 0), "nodes left behind");
 }
