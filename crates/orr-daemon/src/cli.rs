@@ -40,8 +40,12 @@ pub enum Command {
 /// `run`.
 #[derive(Debug, clap::Args)]
 pub struct RunArgs {
-    /// TOML file with [daemon] and [recognizer] tables (default: the recommended preset, configs/recommended.toml).
-    #[arg(long, value_name = "FILE")]
+    /// TOML file with `[daemon]` and `[recognizer]` tables (default: the recommended preset).
+    #[arg(
+        long,
+        value_name = "FILE",
+        help = "TOML file with [daemon] and [recognizer] tables (default: the recommended preset, configs/recommended.toml)"
+    )]
     pub config: Option<PathBuf>,
     /// Prefix of the service names (overrides daemon.service_prefix).
     #[arg(long, value_name = "P")]

@@ -82,9 +82,9 @@ pub struct RunOptions {
 /// Runs the service until SIGTERM or SIGINT, recording to the config's `record` path if it has one, serving
 /// Foxglove if asked, and re-reading the config file on SIGHUP.
 ///
-/// The parts: [`Ports`] (the iceoryx2 services and ports), a [`Ticker`] (when the recogniser runs, in either
-/// tick mode), a [`Schedule`] of the periodic jobs (field, status, flush, cleanup, summary), `Tuning` (the
-/// live server and the config changes), and the [`Service`], whose [`Service::turn`] is everything one
+/// The parts: `Ports` (the iceoryx2 services and ports), a `Ticker` (when the recogniser runs, in either
+/// tick mode), a `Schedule` of the periodic jobs (field, status, flush, cleanup, summary), `Tuning` (the
+/// live server and the config changes), and the `Service`, whose `Service::turn` is everything one
 /// wake-up of the WaitSet does.
 ///
 /// # Errors
