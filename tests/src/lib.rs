@@ -6,6 +6,7 @@
 //! `$ORR_DAEMON_BIN` runs another one (an installed binary) instead.
 
 pub mod fuzzing;
+pub mod isolation;
 
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, ExitStatus, Output, Stdio};
@@ -139,6 +140,22 @@ impl Daemon {
     /// Its process id.
     pub fn pid(&self) -> u32 {
         self.child.as_ref().expect("a running daemon").id()
+    }
+
+    /// Waits up to `timeout` for it to exit by itself; its exit status, or `None` if it still runs.
+    pub fn wait_exit(&mut self, timeout: Duration) -> Option<ExitStatus> {
+        let deadline = Instant::now() + timeout;
+        loop {
+            let child = self.child.as_mut()?;
+            if let Some(status) = child.try_wait().expect("waiting for the daemon") {
+                self.child = None;
+                return Some(status);
+            }
+            if Instant::now() > deadline {
+                return None;
+            }
+            std::thread::sleep(Duration::from_millis(20));
+        }
     }
 
     /// Whether it is still running.
@@ -403,8 +420,17 @@ impl PeerProcess {
     /// # Panics
     /// When it cannot be started or does not get ready within [`TIMEOUT`].
     pub fn start(bin: &Path, prefix: &str, node_name: &str, args: &[&str]) -> Self {
+        Self::start_with(Command::new(bin), prefix, node_name, args)
+    }
+
+    /// As [`PeerProcess::start`], the peer started by `command` (which runs the peer binary; the arguments are
+    /// appended).
+    ///
+    /// # Panics
+    /// As [`PeerProcess::start`].
+    pub fn start_with(mut command: Command, prefix: &str, node_name: &str, args: &[&str]) -> Self {
         use std::io::BufRead as _;
-        let mut child = Command::new(bin)
+        let mut child = command
             .args([prefix, node_name])
             .args(args)
             .stdout(Stdio::piped())
@@ -431,6 +457,18 @@ impl PeerProcess {
     /// Its process id.
     pub fn pid(&self) -> u32 {
         self.child.as_ref().expect("running").id()
+    }
+
+    /// SIGTERM (it removes its own node and ports) and wait.
+    pub fn terminate(&mut self) {
+        if let Some(mut child) = self.child.take() {
+            let pid = libc::pid_t::try_from(child.id()).expect("pid");
+            // SAFETY: kill(2) on our own child.
+            unsafe {
+                libc::kill(pid, libc::SIGTERM);
+            }
+            let _ = child.wait();
+        }
     }
 
     /// SIGKILL (no chance to clean up) and wait.
