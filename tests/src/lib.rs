@@ -6,6 +6,7 @@
 //! `$ORR_DAEMON_BIN` runs another one (an installed binary) instead.
 
 pub mod fuzzing;
+pub mod isolation;
 
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, ExitStatus, Output, Stdio};
@@ -58,6 +59,38 @@ pub fn run_cli(args: &[&str]) -> Output {
     Command::new(daemon_bin()).args(args).output().expect("running orr-daemon")
 }
 
+/// How [`Daemon::start_with`] starts the daemon beyond its arguments.
+#[derive(Debug, Default, Clone)]
+pub struct Launch {
+    /// A program (and its arguments) that runs the daemon binary, which it gets as its next argument and must
+    /// `exec` (so that the process is the daemon): `setpriv ...`.
+    pub wrapper: Vec<String>,
+    /// Environment variables added to the daemon's (`LD_PRELOAD`, `FAKETIME`, ...).
+    pub env: Vec<(String, String)>,
+}
+
+/// Whether a test must fail rather than skip when something it needs is missing: under `CI=true`, or with
+/// `ORR_REQUIRE_<WHAT>=1`.
+pub fn required(what: &str) -> bool {
+    std::env::var("CI").is_ok_and(|v| v == "true" || v == "1")
+        || std::env::var(format!("ORR_REQUIRE_{what}")).is_ok_and(|v| v == "1")
+}
+
+/// `Some(value)`, or, when `found` is `Err(reason)`, `None` after printing that the test is skipped.
+///
+/// # Panics
+/// Instead of skipping when [`required`]`(what)`.
+pub fn or_skip<T>(what: &str, found: Result<T, String>) -> Option<T> {
+    match found {
+        Ok(v) => Some(v),
+        Err(reason) if required(what) => panic!("CI=true or ORR_REQUIRE_{what}=1, but {reason}"),
+        Err(reason) => {
+            println!("skipped: {reason} (CI=true or ORR_REQUIRE_{what}=1 makes this a failure)");
+            None
+        }
+    }
+}
+
 /// A running daemon; SIGTERMed and waited for on drop.
 #[derive(Debug)]
 pub struct Daemon {
@@ -71,13 +104,27 @@ pub struct Daemon {
 impl Daemon {
     /// Starts `orr-daemon run --service-prefix PREFIX EXTRA...`, logging to `<log_dir>/<prefix>.log`.
     pub fn start(prefix: &str, extra: &[&str], log_dir: &Path) -> Self {
+        Self::start_with(prefix, extra, log_dir, &Launch::default())
+    }
+
+    /// As [`Daemon::start`], through `launch`'s wrapper program and with its environment.
+    pub fn start_with(prefix: &str, extra: &[&str], log_dir: &Path, launch: &Launch) -> Self {
         std::fs::create_dir_all(log_dir).expect("log dir");
         let log = log_dir.join(format!("{prefix}.log"));
         let stderr = std::fs::File::create(&log).expect("log file");
-        let child = Command::new(daemon_bin())
+        let mut command = match launch.wrapper.split_first() {
+            Some((program, args)) => {
+                let mut c = Command::new(program);
+                c.args(args).arg(daemon_bin());
+                c
+            }
+            None => Command::new(daemon_bin()),
+        };
+        let child = command
             .args(["run", "--service-prefix", prefix])
             .args(extra)
             .env("RUST_LOG", "info")
+            .envs(launch.env.iter().map(|(k, v)| (k.as_str(), v.as_str())))
             .stdout(Stdio::null())
             .stderr(stderr)
             .spawn()
@@ -93,6 +140,22 @@ impl Daemon {
     /// Its process id.
     pub fn pid(&self) -> u32 {
         self.child.as_ref().expect("a running daemon").id()
+    }
+
+    /// Waits up to `timeout` for it to exit by itself; its exit status, or `None` if it still runs.
+    pub fn wait_exit(&mut self, timeout: Duration) -> Option<ExitStatus> {
+        let deadline = Instant::now() + timeout;
+        loop {
+            let child = self.child.as_mut()?;
+            if let Some(status) = child.try_wait().expect("waiting for the daemon") {
+                self.child = None;
+                return Some(status);
+            }
+            if Instant::now() > deadline {
+                return None;
+            }
+            std::thread::sleep(Duration::from_millis(20));
+        }
     }
 
     /// Whether it is still running.
@@ -129,14 +192,6 @@ impl Daemon {
 }
 
 impl Daemon {
-    /// Its exit status, if it has exited (by itself or by a signal): the process is reaped then, and it is no
-    /// longer signalled on drop.
-    pub fn exited(&mut self) -> Option<ExitStatus> {
-        let status = self.child.as_mut()?.try_wait().ok().flatten()?;
-        self.child = None;
-        Some(status)
-    }
-
     /// Kills it with SIGKILL (no chance to clean up) and waits.
     pub fn kill(&mut self) {
         let mut child = self.child.take().expect("a running daemon");
@@ -372,8 +427,17 @@ impl PeerProcess {
     /// # Panics
     /// When it cannot be started or does not get ready within [`TIMEOUT`].
     pub fn start(bin: &Path, prefix: &str, node_name: &str, args: &[&str]) -> Self {
+        Self::start_with(Command::new(bin), prefix, node_name, args)
+    }
+
+    /// As [`PeerProcess::start`], the peer started by `command` (which runs the peer binary; the arguments are
+    /// appended).
+    ///
+    /// # Panics
+    /// As [`PeerProcess::start`].
+    pub fn start_with(mut command: Command, prefix: &str, node_name: &str, args: &[&str]) -> Self {
         use std::io::BufRead as _;
-        let mut child = Command::new(bin)
+        let mut child = command
             .args([prefix, node_name])
             .args(args)
             .stdout(Stdio::piped())
@@ -405,6 +469,18 @@ impl PeerProcess {
     /// Whether it is still running (a stopped process is running).
     pub fn is_running(&mut self) -> bool {
         self.child.as_mut().is_some_and(|c| c.try_wait().ok().flatten().is_none())
+    }
+
+    /// SIGTERM (it removes its own node and ports) and wait.
+    pub fn terminate(&mut self) {
+        if let Some(mut child) = self.child.take() {
+            let pid = libc::pid_t::try_from(child.id()).expect("pid");
+            // SAFETY: kill(2) on our own child.
+            unsafe {
+                libc::kill(pid, libc::SIGTERM);
+            }
+            let _ = child.wait();
+        }
     }
 
     /// SIGKILL (no chance to clean up) and wait.

@@ -161,7 +161,7 @@ impl Supervisor {
 
     /// Reaps an exited daemon and restarts it when it is time.
     fn supervise(&mut self, now: Instant) {
-        if let Some(status) = self.daemon.as_mut().and_then(Daemon::exited) {
+        if let Some(status) = self.daemon.as_mut().and_then(|d| d.wait_exit(Duration::ZERO)) {
             self.daemon = None;
             let life = self.lives.last_mut().expect("a life");
             life.ended_ns = Some(now_ns());

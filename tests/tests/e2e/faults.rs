@@ -126,11 +126,7 @@ fn a_stopped_and_continued_daemon_goes_on_and_sigint_still_stops_it() {
         peer.drive_until(TIMEOUT, |t| Some(Cue::point(t, 0, MODALITY_POINTING, 1.5, 0.5)), |r| recognized(r, 0, 3));
     assert!(ok, "no recognition after SIGSTOP and SIGCONT\n{}", daemon.log_text());
     assert!(send_signal(daemon.pid(), libc::SIGINT));
-    let mut status = None;
-    let stopped = wait_until(TIMEOUT, || {
-        status = daemon.exited();
-        status.is_some()
-    });
-    assert!(stopped, "SIGINT did not stop the daemon within {TIMEOUT:?}\n{}", daemon.log_text());
+    let status = daemon.wait_exit(TIMEOUT);
+    assert!(status.is_some(), "SIGINT did not stop the daemon within {TIMEOUT:?}\n{}", daemon.log_text());
     assert!(status.is_some_and(|s| s.success()), "SIGINT: {status:?}\n{}", daemon.log_text());
 }
