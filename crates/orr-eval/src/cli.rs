@@ -22,25 +22,39 @@ pub enum Command {
     Sweep(RunArgs),
     /// Speed/accuracy curves of every method (its commitment knob swept): CSV, Markdown and PNG into --out.
     Curves(RunArgs),
+    /// Following the person from one object to the next: trials of several references, every method scored on
+    /// the later ones (Markdown and CSV into --out).
+    Switching(SwitchingArgs),
 }
 
-/// Options of both subcommands.
+/// Options of `switching`.
+#[derive(Debug, clap::Args)]
+pub struct SwitchingArgs {
+    /// References per trial; the first is from rest and not scored, each later one is a switch.
+    #[arg(long, default_value_t = 4)]
+    pub references: usize,
+    /// The options every subcommand shares.
+    #[command(flatten)]
+    pub run: RunArgs,
+}
+
+/// Options of every subcommand.
 #[derive(Debug, clap::Args)]
 pub struct RunArgs {
-    /// Trials per condition (default: 1000 for run, 200 for sweep, 300 for curves).
+    /// Trials per condition (default: 1000 for run, 200 for sweep, 300 for curves and switching).
     #[arg(long)]
     pub trials: Option<usize>,
-    /// Seed of the trials (default: 1 for run and curves, 2 for sweep).
+    /// Seed of the trials (default: 1 for run, curves and switching, 2 for sweep).
     #[arg(long)]
     pub seed: Option<u64>,
-    /// Seed of the family members who make the trials (run, curves; default 1: the held-out people. Presets are
+    /// Seed of the family members who make the trials (run, curves, switching; default 1: the held-out people. Presets are
     /// chosen with `--seed 2 --member-seed 2`).
     #[arg(long)]
     pub member_seed: Option<u64>,
-    /// How many family members take turns (run, curves).
+    /// How many family members take turns (run, curves, switching).
     #[arg(long, default_value_t = 20)]
     pub members: usize,
-    /// Use orr-sim's single calibrated person instead of the family (run, curves).
+    /// Use orr-sim's single calibrated person instead of the family (run, curves, switching).
     #[arg(long)]
     pub calibrated: bool,
     /// Folder for the CSV, Markdown and PNG files.

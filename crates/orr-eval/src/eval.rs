@@ -3,12 +3,12 @@
 use indicatif::ProgressBar;
 use orr_core::ConfigError;
 use orr_sim::{
-    Condition, GestureModality, PersonFamily, PersonParams, SimError, Sparsity, Trial, TrialSpec, conditions,
+    Condition, GestureModality, PersonFamily, PersonParams, SimError, Sparsity, Targets, Trial, TrialSpec, conditions,
     trial_seed,
 };
 use rayon::prelude::*;
 
-use crate::metrics::{Outcome, Z95, bootstrap_ci, mean, quantile, score, wilson};
+use crate::metrics::{Outcome, Z95, bootstrap_ci, mean, quantile, score, score_switch, wilson};
 use crate::{MethodSpec, trial_inputs};
 
 /// The recogniser tick, seconds: the paper's dt (Table I). Every method ticks at this rate.
@@ -59,7 +59,8 @@ pub type Timeline = Vec<(i64, Option<u32>)>;
 /// One method on one trial: its timeline, whether it asked at each tick, and the outcome of each reference.
 pub type MethodRun = (Timeline, Vec<bool>, Vec<Outcome>);
 
-/// Runs every method on one trial and scores each of its references.
+/// Runs every method on one trial and scores each of its references: the first with [`score`], each later one (a
+/// switch from the previous object) with [`score_switch`].
 ///
 /// Ticks come every [`TICK_SECS`] from `TICK_SECS` to the trial's end; before each tick every method observes the
 /// cues stamped at or before it. Returns one timeline and one outcome list per method.
@@ -86,8 +87,15 @@ pub fn run_trial(trial: &Trial, methods: &[MethodSpec]) -> Result<Vec<MethodRun>
                 timeline.push((now, m.tick(now)));
                 asks.push(m.asking());
             }
-            let outcomes =
-                trial.references.iter().map(|r| score(&timeline, &asks, r.object_id, r.start_ns, r.end_ns)).collect();
+            let outcomes = trial
+                .references
+                .iter()
+                .enumerate()
+                .map(|(k, r)| {
+                    let scorer = if k == 0 { score } else { score_switch };
+                    scorer(&timeline, &asks, r.object_id, r.start_ns, r.end_ns)
+                })
+                .collect();
             Ok((timeline, asks, outcomes))
         })
         .collect()
@@ -245,16 +253,19 @@ impl Population {
         }
     }
 
-    /// The spec of trial `index` of `condition` seeded `seed`.
-    fn trial_spec(&self, condition: &Condition, index: usize, seed: u64) -> TrialSpec {
+    /// The spec of trial `index` of `condition` seeded `seed`, referring to `references` random objects one after
+    /// the other (the first is the same whatever the count).
+    fn trial_spec(&self, condition: &Condition, index: usize, seed: u64, references: usize) -> TrialSpec {
         let trial = trial_seed(seed, index as u64);
-        match self {
+        let mut spec = match self {
             Population::Person(p) => condition.trial_spec(p, trial),
             Population::Family { family, members, member_seed } => {
                 let member = family.member(trial_seed(*member_seed, (index % members) as u64));
                 condition.member_trial_spec(&member, trial)
             }
-        }
+        };
+        spec.targets = Targets::Random { count: references };
+        spec
     }
 }
 
@@ -287,17 +298,57 @@ pub fn evaluate_on(
     seed: u64,
     progress: &ProgressBar,
 ) -> Result<Evaluation, EvalError> {
+    evaluate_references(population, methods, trials, seed, 1, progress)
+}
+
+/// Switching: as [`evaluate_on`], but each trial refers to `references` random objects one after the other (each
+/// next one differs from the previous), and the cells hold the **later** references, `references - 1` per trial,
+/// each scored as a switch ([`crate::metrics::score_switch`]). The first reference of trial i is the one
+/// [`evaluate_on`] scores for trial i.
+///
+/// # Errors
+/// As [`evaluate_on`]; [`EvalError::Sim`] for fewer than 2 references.
+pub fn evaluate_switching_on(
+    population: &Population,
+    methods: &[MethodSpec],
+    trials: usize,
+    references: usize,
+    seed: u64,
+    progress: &ProgressBar,
+) -> Result<Evaluation, EvalError> {
+    if references < 2 {
+        return Err(EvalError::Sim(SimError::InvalidParameter {
+            name: "references",
+            rule: ">= 2 (a switch needs a previous object)",
+            value: references as f64,
+        }));
+    }
+    evaluate_references(population, methods, trials, seed, references, progress)
+}
+
+fn evaluate_references(
+    population: &Population,
+    methods: &[MethodSpec],
+    trials: usize,
+    seed: u64,
+    references: usize,
+    progress: &ProgressBar,
+) -> Result<Evaluation, EvalError> {
     population.validate()?;
     let conds = conditions();
     let tasks: Vec<(usize, usize)> = (0..conds.len()).flat_map(|c| (0..trials).map(move |i| (c, i))).collect();
-    let results: Vec<Vec<Option<Outcome>>> = tasks
+    // One trial with one reference is scored on it; with more, on its later references (the switches).
+    let scored = usize::from(references > 1)..references;
+    let results: Vec<Vec<Vec<Outcome>>> = tasks
         .par_iter()
         .map(|&(c, i)| {
-            let trial = population.trial_spec(&conds[c], i, seed).run()?;
+            let trial = population.trial_spec(&conds[c], i, seed, references).run()?;
             let out = run_trial(&trial, methods)?;
             progress.inc(1);
-            // A trial of a condition holds one reference.
-            Ok(out.into_iter().map(|(_, _, o)| o.first().copied()).collect())
+            Ok(out
+                .into_iter()
+                .map(|(_, _, o)| o.get(scored.clone()).map(<[Outcome]>::to_vec).unwrap_or_default())
+                .collect())
         })
         .collect::<Result<_, EvalError>>()?;
     let mut cells = Vec::with_capacity(methods.len() * conds.len());
@@ -307,7 +358,9 @@ pub fn evaluate_on(
                 .iter()
                 .zip(&results)
                 .filter(|((tc, _), _)| *tc == c)
-                .filter_map(|(_, r)| r.get(m).copied().flatten())
+                .filter_map(|(_, r)| r.get(m))
+                .flatten()
+                .copied()
                 .collect();
             let cell_seed = BOOTSTRAP_SEED ^ ((m as u64) << 8 | c as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15);
             cells.push(Cell::new(spec.name(), c, &outcomes, cell_seed));

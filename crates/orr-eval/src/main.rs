@@ -1,4 +1,4 @@
-//! `orr-eval run` / `orr-eval curves` / `orr-eval sweep`: see docs/EVALUATION.md.
+//! `orr-eval run` / `orr-eval curves` / `orr-eval switching` / `orr-eval sweep`: see docs/EVALUATION.md.
 
 mod cli;
 
@@ -8,10 +8,12 @@ use std::time::Instant;
 use anyhow::{Context, Result};
 use clap::Parser;
 use indicatif::{ProgressBar, ProgressStyle};
-use orr_eval::{Population, curve_methods, curves, evaluate_on, plot, presets, report, sweep, sweep_tasks};
+use orr_eval::{
+    Population, curve_methods, curves, evaluate_on, evaluate_switching_on, plot, presets, report, sweep, sweep_tasks,
+};
 use orr_sim::PersonParams;
 
-use crate::cli::{Cli, Command, RunArgs};
+use crate::cli::{Cli, Command, RunArgs, SwitchingArgs};
 
 fn main() -> Result<()> {
     let cli = Cli::parse();
@@ -19,6 +21,7 @@ fn main() -> Result<()> {
         Command::Run(args) => run(&args),
         Command::Sweep(args) => run_sweep(&args),
         Command::Curves(args) => run_curves(&args),
+        Command::Switching(args) => run_switching(&args),
     }
 }
 
@@ -117,6 +120,46 @@ fn run_curves(args: &RunArgs) -> Result<()> {
         "{} settings on {} trials in {secs:.1} s on {} threads; files in {}",
         curve_methods().len(),
         trials * 4,
+        rayon::current_num_threads(),
+        args.out.display()
+    );
+    Ok(())
+}
+
+fn run_switching(args: &SwitchingArgs) -> Result<()> {
+    let references = args.references;
+    let args = &args.run;
+    let trials = args.trials.unwrap_or(300);
+    let seed = args.seed.unwrap_or(1);
+    std::fs::create_dir_all(&args.out).with_context(|| format!("creating {}", args.out.display()))?;
+    let methods = presets::compared_methods();
+    let start = Instant::now();
+    let bar = progress((trials * 4) as u64, "switching");
+    let (population, who) = population(args);
+    let eval = evaluate_switching_on(&population, &methods, trials, references, seed, &bar)?;
+    bar.finish_and_clear();
+    let secs = start.elapsed().as_secs_f64();
+    let command = format!(
+        "cargo run --release -p orr-eval -- switching --references {references} --trials {trials} --seed {seed}{who}"
+    );
+    let switches = trials * (references - 1);
+    let text = format!(
+        "Switching: {trials} trials per condition of {references} references each, seed {seed}; the {switches} \
+         later references (switches) per condition scored. Switches that end on the new object (success at the end \
+         of the hold), % [95 % Wilson CI], @ the median time to switch:\n\n{}\n\
+         All metrics; for a switch, \"first recognised correct\" is the first new recognition and \"time to \
+         recognition\" the time to switch [95 % CI: Wilson for rates, bootstrap of {} resamples for the rest]:\n\n{}",
+        report::switching_table(&eval),
+        orr_eval::BOOTSTRAP_RESAMPLES,
+        report::detail_table(&eval),
+    );
+    println!("{text}");
+    write(&args.out, "switching.md", &format!("<!-- {command} -->\n\n{text}"))?;
+    write(&args.out, "switching.csv", &report::switching_csv(&eval))?;
+    eprintln!(
+        "{} trials x {} methods in {secs:.1} s on {} threads; files in {}",
+        trials * 4,
+        methods.len(),
         rayon::current_num_threads(),
         args.out.display()
     );

@@ -31,6 +31,35 @@ pub struct Outcome {
 /// Ticks in `[start_ns, end_ns)` belong to the reference; the decision before its first tick is that of the last
 /// earlier tick (none if there is none). `asks[i]` says whether the method asked at tick `i` (missing: no).
 pub fn score(timeline: &[(i64, Option<u32>)], asks: &[bool], target: u32, start_ns: i64, end_ns: i64) -> Outcome {
+    score_with(timeline, asks, target, start_ns, end_ns, false)
+}
+
+/// Scores a later reference of a trial, a switch from the previous object to `target`, as [`score`] but with
+/// `first_correct` meaning the **first new recognition** is right: the first object recognised during the reference
+/// other than the one still recognised at its onset (the previous reference's) is `target`. If the decision at the
+/// onset already is `target`, the first recognition in the reference counts as for [`score`]. Success, time to
+/// recognition (here the time to switch) and wrong recognitions are defined as for [`score`].
+pub fn score_switch(
+    timeline: &[(i64, Option<u32>)],
+    asks: &[bool],
+    target: u32,
+    start_ns: i64,
+    end_ns: i64,
+) -> Outcome {
+    score_with(timeline, asks, target, start_ns, end_ns, true)
+}
+
+fn score_with(
+    timeline: &[(i64, Option<u32>)],
+    asks: &[bool],
+    target: u32,
+    start_ns: i64,
+    end_ns: i64,
+    skip_held: bool,
+) -> Outcome {
+    // The decision in force at the onset: the last tick before it.
+    let held = timeline.iter().take_while(|(t, _)| *t < start_ns).last().and_then(|&(_, d)| d);
+    let skip = held.filter(|&id| skip_held && id != target);
     let mut asked = false;
     let mut wrong_prevented = 0;
     let mut previous = None;
@@ -51,7 +80,7 @@ pub fn score(timeline: &[(i64, Option<u32>)], asks: &[bool], target: u32, start_
             wrong_switches += 1;
             wrong_prevented += u32::from(asked);
         }
-        if first_recognised.is_none() && d.is_some() {
+        if first_recognised.is_none() && d.is_some() && d != skip {
             first_recognised = d;
         }
         if ttr.is_none() && d == Some(target) {

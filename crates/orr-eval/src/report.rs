@@ -108,20 +108,31 @@ fn csv_field(s: &str) -> String {
     if s.contains([',', '"', '\n']) { format!("\"{}\"", s.replace('"', "\"\"")) } else { s.to_owned() }
 }
 
-/// `summary.csv`: one row per method and condition, every metric with its interval.
+/// `summary.csv`: one row per method and condition, every metric with its interval, and the paper's Table II.
 pub fn summary_csv(eval: &Evaluation) -> String {
+    metrics_csv(eval, true)
+}
+
+/// `switching.csv`: as [`summary_csv`] for the later references of [`crate::evaluate_switching_on`] (`trials` is
+/// the number of switches of the condition; `first_correct` the first new recognition), without the paper's
+/// columns (its trials had one reference each).
+pub fn switching_csv(eval: &Evaluation) -> String {
+    metrics_csv(eval, false)
+}
+
+fn metrics_csv(eval: &Evaluation, paper: bool) -> String {
     let mut s = String::from(
         "method,condition,trials,success,success_lo,success_hi,first_correct,first_correct_lo,first_correct_hi,\
          recognised,recognised_lo,recognised_hi,ttr_median_s,ttr_median_lo,ttr_median_hi,ttr_p90_s,ttr_p90_lo,\
-         ttr_p90_hi,wrong_switches_mean,wrong_switches_lo,wrong_switches_hi,paper_a,paper_b\n",
+         ttr_p90_hi,wrong_switches_mean,wrong_switches_lo,wrong_switches_hi",
     );
+    s.push_str(if paper { ",paper_a,paper_b\n" } else { "\n" });
     for cell in &eval.cells {
         let e = |x: Option<Estimate>| [opt(x.map(|e| e.value)), opt(x.map(|e| e.lo)), opt(x.map(|e| e.hi))].join(",");
         let r = |r: &Rate| format!("{:.6},{:.6},{:.6}", r.p, r.lo, r.hi);
-        let (a, b) = PAPER_TABLE_II[cell.condition_index % 4];
-        let _ = writeln!(
+        let _ = write!(
             s,
-            "{},{},{},{},{},{},{},{},{},{:.2},{:.2}",
+            "{},{},{},{},{},{},{},{},{}",
             csv_field(&cell.method),
             csv_field(&condition_label(&cell.condition)),
             cell.success.n,
@@ -131,9 +142,40 @@ pub fn summary_csv(eval: &Evaluation) -> String {
             e(cell.ttr_median),
             e(cell.ttr_p90),
             e(cell.wrong_switches_mean),
-            a / 100.0,
-            b / 100.0,
         );
+        if paper {
+            let (a, b) = PAPER_TABLE_II[cell.condition_index % 4];
+            let _ = write!(s, ",{:.2},{:.2}", a / 100.0, b / 100.0);
+        }
+        s.push('\n');
+    }
+    s
+}
+
+/// Switching, the headline: one row per condition, each method's share of switches that end on the new object
+/// (success at the end of its hold) with its Wilson interval, @ the median time to switch (from the movement's
+/// onset to the first tick deciding the new object, over the switches made at all).
+pub fn switching_table(eval: &Evaluation) -> String {
+    let mut s = String::from("| condition |");
+    for m in &eval.methods {
+        let _ = write!(s, " {m} |");
+    }
+    s.push_str("\n|---|");
+    s.push_str(&"---|".repeat(eval.methods.len()));
+    s.push('\n');
+    for (c, cond) in conditions().iter().enumerate() {
+        let _ = write!(s, "| {} |", condition_label(cond));
+        for m in 0..eval.methods.len() {
+            let cell = eval
+                .cell(m, c)
+                .map(|x| {
+                    let ttr = x.ttr_median.map_or("-".into(), |e| format!("{:.2}", e.value));
+                    format!("{} @ {ttr} s", pct(&x.success))
+                })
+                .unwrap_or_default();
+            let _ = write!(s, " {cell} |");
+        }
+        s.push('\n');
     }
     s
 }

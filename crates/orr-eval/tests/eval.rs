@@ -279,3 +279,69 @@ fn family_members_differ_and_held_out_people_are_other_people() {
     assert_ne!(a, run(&Population::family(4, 2)), "another member seed gives other people");
     assert!(orr_eval::evaluate_on(&Population::family(0, 1), &methods, 1, 1, &ProgressBar::hidden()).is_err());
 }
+
+#[test]
+fn score_switch_counts_the_first_new_recognition_not_the_held_one() {
+    // Ticks at 0.1 .. 1.0 s; object 5 is held from before the switch's onset at 0.3 s.
+    let t = timeline(&[Some(5), Some(5), Some(5), Some(5), Some(2), Some(1), Some(1), Some(1), Some(1), Some(1)]);
+    let o = orr_eval::metrics::score_switch(&t, &[], 1, 3 * TICK, 11 * TICK);
+    assert!(!o.first_correct, "the first new recognition is 2");
+    assert!(o.success);
+    assert!((o.time_to_recognition_secs.unwrap() - 0.3).abs() < 1e-9, "1 from 0.6 s, onset 0.3 s");
+    assert_eq!(o.wrong_switches, 1, "5 -> 2; the held 5 is not a switch");
+    let held_then_right = timeline(&[Some(5), Some(5), Some(5), Some(1), Some(1)]);
+    let o = orr_eval::metrics::score_switch(&held_then_right, &[], 1, 2 * TICK, 6 * TICK);
+    assert!(o.first_correct && o.success, "{o:?}");
+    assert!(!score(&held_then_right, &[], 1, 2 * TICK, 6 * TICK).first_correct, "score sees the held 5 first");
+    // A switch never made: neither first correct nor recognised.
+    let stuck = timeline(&[Some(5); 6]);
+    let o = orr_eval::metrics::score_switch(&stuck, &[], 1, 2 * TICK, 7 * TICK);
+    assert_eq!((o.first_correct, o.success, o.time_to_recognition_secs, o.wrong_switches), (false, false, None, 0));
+    // With nothing held at the onset it is `score`.
+    let t = timeline(&[None, Some(2), Some(1)]);
+    assert_eq!(orr_eval::metrics::score_switch(&t, &[], 1, 0, 4 * TICK), score(&t, &[], 1, 0, 4 * TICK));
+}
+
+#[test]
+fn switching_scores_every_later_reference_and_a_noiseless_person_is_followed() {
+    use orr_eval::{Population, evaluate_switching_on};
+    let methods = vec![
+        MethodSpec::field("field (recommended)", presets::recommended()),
+        MethodSpec::Nearest(BaselineConfig::default()),
+        MethodSpec::Bayes(orr_eval::BayesConfig::default()),
+    ];
+    let noiseless = Population::Person(PersonParams::noiseless());
+    let eval = evaluate_switching_on(&noiseless, &methods, 3, 4, 5, &ProgressBar::hidden()).unwrap();
+    assert_eq!(eval.cells.len(), methods.len() * 4);
+    for c in &eval.cells {
+        assert_eq!(c.success.n, 3 * 3, "three switches per trial");
+        assert_eq!(c.success.k, c.success.n, "{} follows every switch in {:?}", c.method, c.condition);
+        assert_eq!(c.first_correct.k, c.first_correct.n, "{} in {:?}", c.method, c.condition);
+    }
+    let err = evaluate_switching_on(&noiseless, &methods, 3, 1, 5, &ProgressBar::hidden()).unwrap_err();
+    assert!(err.to_string().contains("references"), "{err}");
+}
+
+#[test]
+fn command_smoke_switching_writes_its_table_and_csv() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_orr-eval"))
+        .args(["switching", "--references", "3", "--trials", "2", "--seed", "5", "--members", "2", "--out"])
+        .arg(dir.path())
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let md = std::fs::read_to_string(dir.path().join("switching.md")).unwrap();
+    assert!(
+        md.starts_with(
+            "<!-- cargo run --release -p orr-eval -- switching --references 3 --trials 2 --seed 5 --member-seed 1"
+        ),
+        "{md}"
+    );
+    assert!(md.contains("| condition | field (recommended) | field (paper) |"), "{md}");
+    let csv = std::fs::read_to_string(dir.path().join("switching.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 1 + presets::compared_methods().len() * 4);
+    assert!(!csv.lines().next().unwrap().contains("paper_a"));
+    // `trials` is the third of 21 columns (counted from the end: a method name may hold a quoted comma).
+    assert!(csv.lines().skip(1).all(|l| l.rsplit(',').nth(18) == Some("4")), "2 trials x 2 switches:\n{csv}");
+}
