@@ -25,7 +25,7 @@ fn recognizer_with(config: RecognizerConfig, low_sparsity: bool) -> Recognizer {
 
 /// The presets the behavioural scenarios hold for: name, config, and the ticks within which steady pointing is
 /// recognised: the paper's fast field (tau 0.2 s, n = 3) in 5; the recommended one in 9, its slower field (tau
-/// 0.5 s) rising from a lower resting level (h -0.35) to threshold in about 0.9 s even on clean cues.
+/// 0.3 s) rising from a lower resting level (h -0.45) to threshold in about 0.9 s even on clean cues.
 fn presets() -> [(&'static str, RecognizerConfig, usize); 2] {
     [("paper", RecognizerConfig::paper(), 5), ("default", RecognizerConfig::default(), 9)]
 }
@@ -424,7 +424,7 @@ fn max_ambiguity_waits_while_the_runner_up_is_close_and_commits_once_the_peak_is
 #[test]
 fn a_habituating_memory_lets_a_held_peak_go_sooner_than_a_preshaping_one() {
     // Hold object 2 for 5 s, then turn to its 21.6 cm neighbour 1 with offset gaze (0.3 m beyond, the head's
-    // undershoot): ticks until 1 is recognised, with the default's c_mem -0.4 and with the paper's +0.2.
+    // undershoot): ticks until 1 is recognised, with the default's c_mem -1.2 and with the paper's +0.2.
     let switch_ticks = |c_mem: f64| {
         let mut config = RecognizerConfig::default();
         config.field.c_mem = c_mem;
@@ -439,4 +439,23 @@ fn a_habituating_memory_lets_a_held_peak_go_sooner_than_a_preshaping_one() {
     let habituating = switch_ticks(RecognizerConfig::default().field.c_mem).expect("the default switches");
     let preshaping = switch_ticks(0.2).unwrap_or(61);
     assert!(habituating < preshaping, "habituating {habituating} ticks, preshaping {preshaping}");
+}
+
+#[test]
+fn a_held_reference_stays_recognised_under_the_habituating_memory() {
+    // The default's memory inhibits where the field has been active (c_mem -1.2): it must let a held peak go when
+    // the input moves, not while the person keeps referring. 20 s of steady pointing and gaze (gaze 0.3 m beyond,
+    // the head's undershoot), and gaze alone: once recognised, recognised at every tick.
+    for cues_of in [
+        (|a: (f64, f64)| vec![(POINTING, a), (GAZE, (a.0, a.1 + 0.3))]) as fn((f64, f64)) -> Vec<(usize, (f64, f64))>,
+        |a| vec![(GAZE, a)],
+    ] {
+        let mut rec = recognizer_with(RecognizerConfig::default(), false);
+        let cues = cues_of(centre(&rec, 2));
+        let first = ticks_to_recognise(&mut rec, &cues, 2, 20).expect("recognised");
+        for k in first..200 {
+            let r = tick(&mut rec, &cues);
+            assert_eq!(r.object_id, Some(2), "tick {k}: {r:?}");
+        }
+    }
 }
