@@ -3,8 +3,10 @@
 //! Trials come from `orr-sim`'s calibrated person; every method sees the same cue stream ([`EvalCue`]: the rays that
 //! meet the table) and ticks at the paper's 0.1 s. A [`Method`] is cue in, tick, decision out. [`evaluate`] runs
 //! methods on the four conditions in parallel (deterministic whatever the thread count) and aggregates
-//! [`metrics`] with confidence intervals; [`sweep()`] varies the field's parameters and the noise level; the
-//! `report` and `plot` modules write the Markdown table, CSV and PNG files. Definitions: docs/EVALUATION.md.
+//! [`metrics`] with confidence intervals; [`evaluate_switching_on`] scores following a person from one object to the
+//! next (trials of several references, scored on the later ones); [`sweep()`] varies the field's parameters and the
+//! noise level; the `report` and `plot` modules write the Markdown table, CSV and PNG files. Definitions:
+//! docs/EVALUATION.md.
 //!
 //! ```
 //! use orr_eval::{MethodSpec, evaluate, presets};
