@@ -445,7 +445,10 @@ fn a_habituating_memory_lets_a_held_peak_go_sooner_than_a_preshaping_one() {
 fn a_held_reference_stays_recognised_under_the_habituating_memory() {
     // The default's memory inhibits where the field has been active (c_mem -1.2): it must let a held peak go when
     // the input moves, not while the person keeps referring. 20 s of steady pointing and gaze (gaze 0.3 m beyond,
-    // the head's undershoot), and gaze alone: once recognised, recognised at every tick.
+    // the head's undershoot), and gaze alone: once recognised, recognised at every tick, and the field's peak never
+    // names another object. The peak habituates, falls below threshold and re-forms within the object's region
+    // every few seconds (between, the recognised object stays while the cues do), so it is up a third of the time
+    // or more.
     for cues_of in [
         (|a: (f64, f64)| vec![(POINTING, a), (GAZE, (a.0, a.1 + 0.3))]) as fn((f64, f64)) -> Vec<(usize, (f64, f64))>,
         |a| vec![(GAZE, a)],
@@ -453,9 +456,15 @@ fn a_held_reference_stays_recognised_under_the_habituating_memory() {
         let mut rec = recognizer_with(RecognizerConfig::default(), false);
         let cues = cues_of(centre(&rec, 2));
         let first = ticks_to_recognise(&mut rec, &cues, 2, 20).expect("recognised");
+        let mut candidate_ticks = 0;
         for k in first..200 {
             let r = tick(&mut rec, &cues);
-            assert_eq!(r.object_id, Some(2), "tick {k}: {r:?}");
+            assert_eq!((r.state, r.object_id), (State::Recognized, Some(2)), "tick {k}: {r:?}");
+            assert!(r.candidate_id.is_none_or(|id| id == 2), "tick {k}: {r:?}");
+            candidate_ticks += usize::from(r.candidate_id == Some(2));
         }
+        // Measured: 180 of 193 ticks with pointing, 89 of 193 with gaze alone (at c_mem -0.8 and above: all).
+        let ticks = 200 - first;
+        assert!(3 * candidate_ticks >= ticks, "the peak keeps re-forming: up {candidate_ticks} of {ticks} ticks");
     }
 }
