@@ -272,9 +272,8 @@ impl RecognizerConfig {
     ///   hits beyond it, and a peak needs its input instead of sustaining itself on the first, often wrong, object;
     /// - `tau_secs` 0.3 and `n_consecutive` 1: the field integrates the noisy cues itself (the lower resting level
     ///   is its evidence threshold), so the n-consecutive rule on top of it only adds delay;
-    /// - `c_mem` -1.2: the memory trace inhibits where the field has been active (habituation) instead of
-    ///   preshaping it, strongly enough that a held peak lets go when the person turns to another object, even a
-    ///   5 cm neighbour;
+    /// - `c_mem` -0.4: the memory trace inhibits where the field has been active (habituation) instead of
+    ///   preshaping it, so a held peak lets go when the person turns to another object;
     /// - hit-point variances derived from each ray's length and incidence, gaze floored at 0.06 m^2 (the text's
     ///   "gaze is the broader one"), pointing at Table I's 0.06 m^2;
     /// - the clarification on: after 0.3 s of two objects close in evidence (ambiguity >= 0.5) the referent
@@ -285,7 +284,7 @@ impl RecognizerConfig {
         c.attention.semi_saturation = 0.01;
         c.field.h = -0.45;
         c.field.tau_secs = 0.3;
-        c.field.c_mem = -1.2;
+        c.field.c_mem = -0.4;
         c.recognition.n_consecutive = 1;
         c.recognition.clarify_secs = 0.3;
         c.modalities[GAZE].variance_m2 = 0.06;

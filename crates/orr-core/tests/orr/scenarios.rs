@@ -424,7 +424,7 @@ fn max_ambiguity_waits_while_the_runner_up_is_close_and_commits_once_the_peak_is
 #[test]
 fn a_habituating_memory_lets_a_held_peak_go_sooner_than_a_preshaping_one() {
     // Hold object 2 for 5 s, then turn to its 21.6 cm neighbour 1 with offset gaze (0.3 m beyond, the head's
-    // undershoot): ticks until 1 is recognised, with the default's c_mem -1.2 and with the paper's +0.2.
+    // undershoot): ticks until 1 is recognised, with the default's c_mem -0.4 and with the paper's +0.2.
     let switch_ticks = |c_mem: f64| {
         let mut config = RecognizerConfig::default();
         config.field.c_mem = c_mem;
@@ -443,12 +443,12 @@ fn a_habituating_memory_lets_a_held_peak_go_sooner_than_a_preshaping_one() {
 
 #[test]
 fn a_held_reference_stays_recognised_under_the_habituating_memory() {
-    // The default's memory inhibits where the field has been active (c_mem -1.2): it must let a held peak go when
+    // The default's memory inhibits where the field has been active (c_mem -0.4): it must let a held peak go when
     // the input moves, not while the person keeps referring. 20 s of steady pointing and gaze (gaze 0.3 m beyond,
-    // the head's undershoot), and gaze alone: once recognised, recognised at every tick, and the field's peak never
-    // names another object. The peak habituates, falls below threshold and re-forms within the object's region
-    // every few seconds (between, the recognised object stays while the cues do), so it is up a third of the time
-    // or more.
+    // the head's undershoot), and gaze alone: once recognised, the field's peak names the object at every tick.
+    // (At c_mem -0.9 and below the peak under steady gaze alone habituates, sinks below threshold and re-forms
+    // every few seconds; the recognised object then stays only because recognition keeps it while cues are
+    // active, and an object re-listed under a new id waits seconds for the next peak. docs/EVALUATION.md.)
     for cues_of in [
         (|a: (f64, f64)| vec![(POINTING, a), (GAZE, (a.0, a.1 + 0.3))]) as fn((f64, f64)) -> Vec<(usize, (f64, f64))>,
         |a| vec![(GAZE, a)],
@@ -456,15 +456,13 @@ fn a_held_reference_stays_recognised_under_the_habituating_memory() {
         let mut rec = recognizer_with(RecognizerConfig::default(), false);
         let cues = cues_of(centre(&rec, 2));
         let first = ticks_to_recognise(&mut rec, &cues, 2, 20).expect("recognised");
-        let mut candidate_ticks = 0;
         for k in first..200 {
             let r = tick(&mut rec, &cues);
-            assert_eq!((r.state, r.object_id), (State::Recognized, Some(2)), "tick {k}: {r:?}");
-            assert!(r.candidate_id.is_none_or(|id| id == 2), "tick {k}: {r:?}");
-            candidate_ticks += usize::from(r.candidate_id == Some(2));
+            assert_eq!(
+                (r.state, r.object_id, r.candidate_id),
+                (State::Recognized, Some(2), Some(2)),
+                "tick {k}: {r:?}"
+            );
         }
-        // Measured: 180 of 193 ticks with pointing, 89 of 193 with gaze alone (at c_mem -0.8 and above: all).
-        let ticks = 200 - first;
-        assert!(3 * candidate_ticks >= ticks, "the peak keeps re-forming: up {candidate_ticks} of {ticks} ticks");
     }
 }
