@@ -398,13 +398,25 @@ def services(prefix: str = DEFAULT_PREFIX) -> Services:
     return Services(prefix, *(f"{prefix}/{suffix}" for suffix in _SERVICE_SUFFIXES))
 
 
-class OpenError(RuntimeError):
-    """A service could not be opened: usually another peer created it with other settings or
-    types. The message names the service; ``service`` holds its name."""
+def _open_cause(error: str) -> Tuple[str, str]:
+    """The cause in words and the fix for an iceoryx2 error's text, from ``_OPEN_CAUSES``."""
+    fallback = next(entry for entry in _OPEN_CAUSES if not entry[0])
+    for variants, text, fix in _OPEN_CAUSES:
+        if any(f"({v})" in error for v in variants):
+            return text, fix
+    return fallback[1], fallback[2]
 
-    def __init__(self, service: str, message: str) -> None:
+
+class OpenError(RuntimeError):
+    """A service could not be opened. The message names the service, the cause with what iceoryx2
+    reported, and the fix, as the Rust ``OpenError`` does; ``service`` holds the name, ``cause``
+    the cause in words and ``fix`` what to do about it."""
+
+    def __init__(self, service: str, message: str, cause: str = "", fix: str = "") -> None:
         super().__init__(message)
         self.service = service
+        self.cause = cause
+        self.fix = fix
 
 
 class OpenServices(NamedTuple):
@@ -453,10 +465,8 @@ def open_services(node: Any, prefix: str = DEFAULT_PREFIX) -> OpenServices:
         try:
             return builder.open_or_create()
         except Exception as e:
-            raise OpenError(
-                service,
-                f"cannot open {service!r} (is another peer using other settings or types?): {e!r}",
-            ) from e
+            cause, fix = _open_cause(str(e))
+            raise OpenError(service, f"cannot open {service!r}: {cause} ({e}); fix: {fix}", cause, fix) from e
 
     def pubsub(service: str, payload: Any, settings: PubSubSettings, *, output: bool = False) -> Any:
         builder = settings.apply(node.service_builder(name(service)).publish_subscribe(payload))

@@ -5,10 +5,8 @@ use core::fmt;
 
 use iceoryx2::node::Node;
 use iceoryx2::prelude::{ServiceName, ZeroCopySend};
-use iceoryx2::service::builder::event::{EventCreateError, EventOpenError, EventOpenOrCreateError};
-use iceoryx2::service::builder::publish_subscribe::{
-    PublishSubscribeCreateError, PublishSubscribeOpenError, PublishSubscribeOpenOrCreateError,
-};
+use iceoryx2::service::builder::event::EventOpenOrCreateError;
+use iceoryx2::service::builder::publish_subscribe::PublishSubscribeOpenOrCreateError;
 use iceoryx2::service::builder::{event, publish_subscribe};
 use iceoryx2::service::port_factory::{event as event_factory, publish_subscribe as pubsub_factory};
 use iceoryx2::service::service_name::ServiceNameError;
@@ -294,6 +292,32 @@ pub enum OpenCause {
 }
 
 impl OpenCause {
+    /// Every cause.
+    pub const ALL: [Self; 4] = [Self::OtherUser, Self::Incompatible, Self::Corrupted, Self::Internal];
+
+    /// The iceoryx2 0.10 error variants that mean this cause, by name: iceoryx2's `Debug` of the error
+    /// (`PublishSubscribeOpenError(InsufficientPermissions)`), which the Python wheel's exceptions also carry
+    /// as their text, so Python's `OpenError` names the same cause from the same table. Any variant not
+    /// listed means [`OpenCause::Incompatible`].
+    #[must_use]
+    pub const fn iceoryx2_variants(self) -> &'static [&'static str] {
+        match self {
+            Self::OtherUser => &["InsufficientPermissions"],
+            Self::Incompatible => &[],
+            Self::Corrupted => &["ServiceInCorruptedState", "HangsInCreation", "IsMarkedForDestruction"],
+            Self::Internal => &["InternalFailure"],
+        }
+    }
+
+    /// The cause of an iceoryx2 open-or-create error, from its `Debug` text.
+    #[must_use]
+    pub fn of_iceoryx2_error(debug: &str) -> Self {
+        Self::ALL
+            .into_iter()
+            .find(|c| c.iceoryx2_variants().iter().any(|v| debug.contains(&format!("({v})"))))
+            .unwrap_or(Self::Incompatible)
+    }
+
     /// The cause in words.
     #[must_use]
     pub const fn text(self) -> &'static str {
@@ -309,67 +333,43 @@ impl OpenCause {
             Self::Internal => "iceoryx2 failed internally",
         }
     }
+
+    /// What to do about it.
+    #[must_use]
+    pub const fn fix(self) -> &'static str {
+        match self {
+            Self::OtherUser => {
+                "run the daemon and every peer as the same user (docs/SERVICE.md, \"Who may talk to the daemon\"); \
+                 stop the other user's processes on this prefix and remove what they left (as that user or root, \
+                 while no peer runs), or use another --service-prefix"
+            }
+            Self::Incompatible => {
+                "stop the peer that created it, make it use the settings and types of docs/MESSAGES.md, and restart"
+            }
+            Self::Corrupted => {
+                "restart: the dead-node cleanup at start removes what dead peers left; if it stays, stop every peer \
+                 on this prefix first"
+            }
+            Self::Internal => "check that /dev/shm and /tmp/iceoryx2 exist, are writable and have room (df /dev/shm)",
+        }
+    }
 }
 
 impl OpenError {
     /// The cause of the failure.
     #[must_use]
     pub fn cause(&self) -> OpenCause {
-        use EventCreateError as EC;
-        use EventOpenError as EO;
-        use PublishSubscribeCreateError as PC;
-        use PublishSubscribeOpenError as PO;
         match &self.kind {
             OpenErrorKind::Name(_) => OpenCause::Incompatible,
-            OpenErrorKind::PublishSubscribe(e) => match e {
-                PublishSubscribeOpenOrCreateError::PublishSubscribeOpenError(PO::InsufficientPermissions)
-                | PublishSubscribeOpenOrCreateError::PublishSubscribeCreateError(PC::InsufficientPermissions) => {
-                    OpenCause::OtherUser
-                }
-                PublishSubscribeOpenOrCreateError::PublishSubscribeOpenError(
-                    PO::ServiceInCorruptedState | PO::HangsInCreation | PO::IsMarkedForDestruction,
-                )
-                | PublishSubscribeOpenOrCreateError::PublishSubscribeCreateError(
-                    PC::ServiceInCorruptedState | PC::HangsInCreation,
-                ) => OpenCause::Corrupted,
-                PublishSubscribeOpenOrCreateError::PublishSubscribeOpenError(PO::InternalFailure)
-                | PublishSubscribeOpenOrCreateError::PublishSubscribeCreateError(PC::InternalFailure) => {
-                    OpenCause::Internal
-                }
-                _ => OpenCause::Incompatible,
-            },
-            OpenErrorKind::Event(e) => match e {
-                EventOpenOrCreateError::EventOpenError(EO::InsufficientPermissions)
-                | EventOpenOrCreateError::EventCreateError(EC::InsufficientPermissions) => OpenCause::OtherUser,
-                EventOpenOrCreateError::EventOpenError(EO::ServiceInCorruptedState | EO::HangsInCreation)
-                | EventOpenOrCreateError::EventCreateError(EC::ServiceInCorruptedState) => OpenCause::Corrupted,
-                EventOpenOrCreateError::EventOpenError(EO::InternalFailure)
-                | EventOpenOrCreateError::EventCreateError(EC::InternalFailure) => OpenCause::Internal,
-                _ => OpenCause::Incompatible,
-            },
+            OpenErrorKind::PublishSubscribe(e) => OpenCause::of_iceoryx2_error(&format!("{e:?}")),
+            OpenErrorKind::Event(e) => OpenCause::of_iceoryx2_error(&format!("{e:?}")),
         }
     }
 
     /// What to do about it.
     #[must_use]
     pub fn fix(&self) -> &'static str {
-        match self.cause() {
-            OpenCause::OtherUser => {
-                "run the daemon and every peer as the same user (docs/SERVICE.md, \"Who may talk to the daemon\"); \
-                 stop the other user's processes on this prefix and remove what they left (as that user or root, \
-                 while no peer runs), or use another --service-prefix"
-            }
-            OpenCause::Incompatible => {
-                "stop the peer that created it, make it use the settings and types of docs/MESSAGES.md, and restart"
-            }
-            OpenCause::Corrupted => {
-                "restart: the dead-node cleanup at start removes what dead peers left; if it stays, stop every peer \
-                 on this prefix first"
-            }
-            OpenCause::Internal => {
-                "check that /dev/shm and /tmp/iceoryx2 exist, are writable and have room (df /dev/shm)"
-            }
-        }
+        self.cause().fix()
     }
 }
 
@@ -529,3 +529,49 @@ pub const STATUS_SETTINGS: PubSubSettings = PubSubSettings {
 /// The event services paired with `<prefix>/cues` and `<prefix>/objects`.
 pub const INPUT_EVENT_SETTINGS: EventSettings =
     EventSettings { max_notifiers: MAX_PUBLISHERS, max_listeners: MAX_SUBSCRIBERS, max_nodes: MAX_NODES };
+
+#[cfg(test)]
+mod tests {
+    use iceoryx2::service::builder::event::{EventCreateError, EventOpenError, EventOpenOrCreateError};
+    use iceoryx2::service::builder::publish_subscribe::{
+        PublishSubscribeCreateError as PC, PublishSubscribeOpenError as PO, PublishSubscribeOpenOrCreateError as P,
+    };
+
+    use super::OpenCause;
+
+    /// The names in `iceoryx2_variants` are iceoryx2's own: each error built from its type gets the cause the
+    /// table gives it (the Python mirror reads the same table from the wheel's exception text).
+    #[test]
+    fn the_cause_table_names_iceoryx2s_variants() {
+        let cases: [(String, OpenCause); 13] = [
+            (format!("{:?}", P::PublishSubscribeOpenError(PO::InsufficientPermissions)), OpenCause::OtherUser),
+            (format!("{:?}", P::PublishSubscribeCreateError(PC::InsufficientPermissions)), OpenCause::OtherUser),
+            (format!("{:?}", P::PublishSubscribeOpenError(PO::ServiceInCorruptedState)), OpenCause::Corrupted),
+            (format!("{:?}", P::PublishSubscribeOpenError(PO::HangsInCreation)), OpenCause::Corrupted),
+            (format!("{:?}", P::PublishSubscribeOpenError(PO::IsMarkedForDestruction)), OpenCause::Corrupted),
+            (format!("{:?}", P::PublishSubscribeCreateError(PC::HangsInCreation)), OpenCause::Corrupted),
+            (format!("{:?}", P::PublishSubscribeOpenError(PO::InternalFailure)), OpenCause::Internal),
+            (format!("{:?}", P::PublishSubscribeOpenError(PO::IncompatibleTypes)), OpenCause::Incompatible),
+            (format!("{:?}", P::PublishSubscribeCreateError(PC::AlreadyExists)), OpenCause::Incompatible),
+            (
+                format!("{:?}", EventOpenOrCreateError::EventOpenError(EventOpenError::InsufficientPermissions)),
+                OpenCause::OtherUser,
+            ),
+            (
+                format!("{:?}", EventOpenOrCreateError::EventCreateError(EventCreateError::ServiceInCorruptedState)),
+                OpenCause::Corrupted,
+            ),
+            (
+                format!("{:?}", EventOpenOrCreateError::EventCreateError(EventCreateError::InternalFailure)),
+                OpenCause::Internal,
+            ),
+            (
+                format!("{:?}", EventOpenOrCreateError::EventOpenError(EventOpenError::IncompatibleAttributes)),
+                OpenCause::Incompatible,
+            ),
+        ];
+        for (debug, cause) in cases {
+            assert_eq!(OpenCause::of_iceoryx2_error(&debug), cause, "{debug}");
+        }
+    }
+}

@@ -69,6 +69,36 @@ def test_bad_arguments_raise_value_errors_naming_the_value() -> None:
                 call()
 
 
+def test_a_service_of_other_types_is_refused_naming_the_service_the_cause_and_the_fix() -> None:
+    import ctypes
+
+    import iceoryx2 as iox2
+
+    class NotACue(ctypes.Structure):
+        _fields_ = [("x", ctypes.c_uint32)]
+
+        @staticmethod
+        def type_name() -> str:
+            return "not::a::Cue"
+
+    prefix = unique_prefix("othertypes")
+    node = iox2.NodeBuilder.new().create(iox2.ServiceType.Ipc)
+    squatter = node.service_builder(iox2.ServiceName.new(f"{prefix}/cues")).publish_subscribe(NotACue).open_or_create()
+    try:
+        with pytest.raises(ClientError) as raised:
+            Client(prefix)
+        message = str(raised.value)
+        assert f"cannot open '{prefix}/cues'" in message, message
+        assert "another peer created it with other settings or types" in message, message
+        assert "IncompatibleTypes" in message, message  # what iceoryx2 said
+        assert "fix: stop the peer that created it" in message, message
+        cause = raised.value.__cause__
+        assert isinstance(cause, msgs.OpenError) and cause.service == f"{prefix}/cues"
+        assert cause.fix.startswith("stop the peer")
+    finally:
+        del squatter, node
+
+
 def test_without_a_daemon_reads_time_out_instead_of_hanging() -> None:
     with Client(unique_prefix("nodaemon")) as client:
         assert not client.daemon_connected

@@ -6,8 +6,8 @@
 use std::fmt::Write as _;
 
 use orr_msgs::{
-    CONSTANTS, CUES_SETTINGS, DEFAULT_PREFIX, FieldLayout, INPUT_EVENT_SETTINGS, RecordingState, RejectReason,
-    SERVICE_SPECS, State, TypeLayout,
+    CONSTANTS, CUES_SETTINGS, DEFAULT_PREFIX, FieldLayout, INPUT_EVENT_SETTINGS, OpenCause, RecordingState,
+    RejectReason, SERVICE_SPECS, State, TypeLayout,
 };
 
 /// The hand-written Python: sections that start with a line `#: NAME`.
@@ -298,6 +298,23 @@ pub fn mirror() -> String {
     for s in SERVICE_SPECS {
         let _ = writeln!(body, "    {}: str", s.suffix);
     }
+    body.push_str("\n\n_OPEN_CAUSES: Tuple[Tuple[Tuple[str, ...], str, str], ...] = (\n");
+    for c in OpenCause::ALL {
+        let variants: Vec<String> = c.iceoryx2_variants().iter().map(|v| format!("{v:?}, ")).collect();
+        let _ = writeln!(
+            body,
+            "    (\n        ({}),\n        {:?},\n        {:?},\n    ),",
+            variants.concat(),
+            c.text(),
+            c.fix()
+        );
+    }
+    body.push_str(")\n");
+    body.push_str(&docstring(
+        "Why a service could not be opened (orr-msgs' ``OpenCause``): the iceoryx2 error variants that mean it, the \
+         cause in words and the fix; a variant not listed means the entry with none.",
+        "",
+    ));
     let _ = writeln!(body, "\n\n{}", part("end"));
 
     let names: Vec<String> = public_names(&body).iter().map(|n| format!("    \"{n}\",")).collect();

@@ -984,6 +984,32 @@ class Services(NamedTuple):
     status: str
 
 
+_OPEN_CAUSES: Tuple[Tuple[Tuple[str, ...], str, str], ...] = (
+    (
+        ("InsufficientPermissions", ),
+        "insufficient permissions: the service exists but was created by another user (iceoryx2 makes a service's files readable and writable by their creator only)",
+        "run the daemon and every peer as the same user (docs/SERVICE.md, \"Who may talk to the daemon\"); stop the other user's processes on this prefix and remove what they left (as that user or root, while no peer runs), or use another --service-prefix",
+    ),
+    (
+        (),
+        "another peer created it with other settings or types (another .vN)",
+        "stop the peer that created it, make it use the settings and types of docs/MESSAGES.md, and restart",
+    ),
+    (
+        ("ServiceInCorruptedState", "HangsInCreation", "IsMarkedForDestruction", ),
+        "the service is half-created or damaged (a peer died while creating it) or is being removed",
+        "restart: the dead-node cleanup at start removes what dead peers left; if it stays, stop every peer on this prefix first",
+    ),
+    (
+        ("InternalFailure", ),
+        "iceoryx2 failed internally",
+        "check that /dev/shm and /tmp/iceoryx2 exist, are writable and have room (df /dev/shm)",
+    ),
+)
+"""Why a service could not be opened (orr-msgs' ``OpenCause``): the iceoryx2 error variants that
+mean it, the cause in words and the fix; a variant not listed means the entry with none.
+"""
+
 def services(prefix: str = DEFAULT_PREFIX) -> Services:
     """The daemon's service names under ``prefix``. Raises ValueError for an empty prefix or
     one ending in ``/``."""
@@ -994,13 +1020,25 @@ def services(prefix: str = DEFAULT_PREFIX) -> Services:
     return Services(prefix, *(f"{prefix}/{suffix}" for suffix in _SERVICE_SUFFIXES))
 
 
-class OpenError(RuntimeError):
-    """A service could not be opened: usually another peer created it with other settings or
-    types. The message names the service; ``service`` holds its name."""
+def _open_cause(error: str) -> Tuple[str, str]:
+    """The cause in words and the fix for an iceoryx2 error's text, from ``_OPEN_CAUSES``."""
+    fallback = next(entry for entry in _OPEN_CAUSES if not entry[0])
+    for variants, text, fix in _OPEN_CAUSES:
+        if any(f"({v})" in error for v in variants):
+            return text, fix
+    return fallback[1], fallback[2]
 
-    def __init__(self, service: str, message: str) -> None:
+
+class OpenError(RuntimeError):
+    """A service could not be opened. The message names the service, the cause with what iceoryx2
+    reported, and the fix, as the Rust ``OpenError`` does; ``service`` holds the name, ``cause``
+    the cause in words and ``fix`` what to do about it."""
+
+    def __init__(self, service: str, message: str, cause: str = "", fix: str = "") -> None:
         super().__init__(message)
         self.service = service
+        self.cause = cause
+        self.fix = fix
 
 
 class OpenServices(NamedTuple):
@@ -1049,10 +1087,8 @@ def open_services(node: Any, prefix: str = DEFAULT_PREFIX) -> OpenServices:
         try:
             return builder.open_or_create()
         except Exception as e:
-            raise OpenError(
-                service,
-                f"cannot open {service!r} (is another peer using other settings or types?): {e!r}",
-            ) from e
+            cause, fix = _open_cause(str(e))
+            raise OpenError(service, f"cannot open {service!r}: {cause} ({e}); fix: {fix}", cause, fix) from e
 
     def pubsub(service: str, payload: Any, settings: PubSubSettings, *, output: bool = False) -> Any:
         builder = settings.apply(node.service_builder(name(service)).publish_subscribe(payload))
