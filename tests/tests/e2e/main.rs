@@ -4,14 +4,18 @@
 
 mod bad_input;
 mod cli;
+mod clock;
+mod disk;
 mod event_mode;
 mod faults;
 mod fuzz_regressions;
 mod live;
 mod load;
+mod permissions;
 mod python;
 mod recognition;
 mod recording;
+mod shm;
 
 use orr_msgs::{Object, ObjectList};
 
