@@ -25,7 +25,7 @@ fn recognizer_with(config: RecognizerConfig, low_sparsity: bool) -> Recognizer {
 
 /// The presets the behavioural scenarios hold for: name, config, and the ticks within which steady pointing is
 /// recognised: the paper's fast field (tau 0.2 s, n = 3) in 5; the recommended one in 9, its slower field (tau
-/// 0.5 s) rising from a lower resting level (h -0.35) to threshold in about 0.9 s even on clean cues.
+/// 0.3 s) rising from a lower resting level (h -0.45) to threshold in about 0.9 s even on clean cues.
 fn presets() -> [(&'static str, RecognizerConfig, usize); 2] {
     [("paper", RecognizerConfig::paper(), 5), ("default", RecognizerConfig::default(), 9)]
 }
@@ -439,6 +439,32 @@ fn a_habituating_memory_lets_a_held_peak_go_sooner_than_a_preshaping_one() {
     let habituating = switch_ticks(RecognizerConfig::default().field.c_mem).expect("the default switches");
     let preshaping = switch_ticks(0.2).unwrap_or(61);
     assert!(habituating < preshaping, "habituating {habituating} ticks, preshaping {preshaping}");
+}
+
+#[test]
+fn a_held_reference_stays_recognised_under_the_habituating_memory() {
+    // The default's memory inhibits where the field has been active (c_mem -0.4): it must let a held peak go when
+    // the input moves, not while the person keeps referring. 20 s of steady pointing and gaze (gaze 0.3 m beyond,
+    // the head's undershoot), and gaze alone: once recognised, the field's peak names the object at every tick.
+    // (At c_mem -0.9 and below the peak under steady gaze alone habituates, sinks below threshold and re-forms
+    // every few seconds; the recognised object then stays only because recognition keeps it while cues are
+    // active, and an object re-listed under a new id waits seconds for the next peak. docs/EVALUATION.md.)
+    for cues_of in [
+        (|a: (f64, f64)| vec![(POINTING, a), (GAZE, (a.0, a.1 + 0.3))]) as fn((f64, f64)) -> Vec<(usize, (f64, f64))>,
+        |a| vec![(GAZE, a)],
+    ] {
+        let mut rec = recognizer_with(RecognizerConfig::default(), false);
+        let cues = cues_of(centre(&rec, 2));
+        let first = ticks_to_recognise(&mut rec, &cues, 2, 20).expect("recognised");
+        for k in first..200 {
+            let r = tick(&mut rec, &cues);
+            assert_eq!(
+                (r.state, r.object_id, r.candidate_id),
+                (State::Recognized, Some(2), Some(2)),
+                "tick {k}: {r:?}"
+            );
+        }
+    }
 }
 
 #[test]
