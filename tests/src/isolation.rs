@@ -1,5 +1,5 @@
 //! Isolation for the tests that need root: system users created and removed by the test, and a private mount
-//! namespace with its own `/dev/shm` and `/tmp` (tmpfs), so that a full shared memory or another user's
+//! namespace with its own `/dev/shm` and `/tmp/iceoryx2` (tmpfs), so that a full shared memory or another user's
 //! services touch nothing else on the machine.
 //!
 //! A [`Namespace`] is held by a `sleep` process started under `unshare --mount`; every process of the test
@@ -99,16 +99,17 @@ impl Drop for TestUser {
     }
 }
 
-/// A private mount namespace with a tmpfs on `/dev/shm` (of a given size) and on `/tmp`, held by a `sleep`
-/// process; killed and waited for on drop.
+/// A private mount namespace with a tmpfs on `/dev/shm` (of a given size) and on `/tmp/iceoryx2` (iceoryx2's
+/// nodes and services), held by a `sleep` process; killed and waited for on drop. The rest of `/tmp` stays the
+/// host's: the test binaries, a clone's `target/` and the test's files may live there.
 #[derive(Debug)]
 pub struct Namespace {
     holder: Child,
 }
 
 impl Namespace {
-    /// Starts the holder: `/dev/shm` a tmpfs of `shm_size` (`mount -o size=...`: `64k`, `16m`), `/tmp` a fresh
-    /// tmpfs, then `setup` (shell commands, run as root inside, e.g. creating `/tmp/iceoryx2`).
+    /// Starts the holder: `/dev/shm` a tmpfs of `shm_size` (`mount -o size=...`: `64k`, `16m`), `/tmp/iceoryx2` a
+    /// fresh tmpfs (mode 0750, as iceoryx2 makes it for root), then `setup` (shell commands, run as root inside, e.g. creating `/tmp/iceoryx2`).
     ///
     /// # Panics
     /// When the namespace cannot be made.
@@ -116,7 +117,8 @@ impl Namespace {
         use std::io::BufRead as _;
         let script = format!(
             "set -e; mount -t tmpfs -o size={shm_size},mode=1777 orr-test-shm /dev/shm; \
-             mount -t tmpfs -o mode=1777 orr-test-tmp /tmp; {setup}; echo ready; exec sleep 3600"
+             mkdir -p -m 0750 /tmp/iceoryx2; mount -t tmpfs -o mode=0750 orr-test-iceoryx2 /tmp/iceoryx2; {setup}; \
+             echo ready; exec sleep 3600"
         );
         let mut holder = Command::new("unshare")
             .args(["--mount", "--propagation", "private", "--", "sh", "-c", &script])
