@@ -89,12 +89,14 @@ impl Field {
         let dt = dt_secs / f64::from(p.substeps);
         let (a, a_mem) = ((dt / p.tau_secs) as f32, (dt / p.tau_mem_secs) as f32);
         let (h, c_mem) = (p.h as f32, p.c_mem as f32);
+        let mem_gate_inv = if p.mem_gate_stimulus > 0.0 { (1.0 / p.mem_gate_stimulus) as f32 } else { 0.0 };
         let noise_gain = (p.noise_q * dt.sqrt() / p.tau_secs) as f32;
         let euler = |glob: f32| simd::Euler {
             a,
             a_mem,
             h,
             c_mem,
+            mem_gate_inv,
             glob,
             noise_gain,
             beta: p.beta as f32,

@@ -6,8 +6,9 @@ use crate::DnfError;
 
 /// Parameters of the field and memory dynamics.
 ///
-/// `tau u' = -u + h + S + w * f(u) - c_glob * sum(f(u)) * cell_area + c_mem * u_mem + noise` and
-/// `tau_mem u_mem' = -u_mem + f(u)`, with `f(u) = 1 / (1 + exp(-beta (u - theta)))`.
+/// `tau u' = -u + h + S + w * f(u) - c_glob * sum(f(u)) * cell_area + c_mem * u_mem * g(S) + noise` and
+/// `tau_mem u_mem' = -u_mem + f(u)`, with `f(u) = 1 / (1 + exp(-beta (u - theta)))` and the memory's input gate
+/// `g(S)` (1 unless [`FieldParams::mem_gate_stimulus`] is set).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct FieldParams {
@@ -23,6 +24,10 @@ pub struct FieldParams {
     pub c_mem: f64,
     /// Time constant of the memory field, seconds (> 0).
     pub tau_mem_secs: f64,
+    /// Input gate of the memory (stimulus units, >= 0; 0 = off): the memory term is `c_mem * u_mem * g` with
+    /// `g = max(0, 1 - S / mem_gate_stimulus)`, so it acts fully where the stimulus is 0 and not at all where the stimulus
+    /// is at least `mem_gate_stimulus`. Off, `g` is exactly 1.
+    pub mem_gate_stimulus: f64,
     /// Global inhibition strength per square metre of active output (>= 0; 0 = off).
     pub c_glob: f64,
     /// Noise strength `q` (>= 0; 0 = off): the Euler-Maruyama term `q sqrt(dt) / tau * N(0, 1)` per cell.
@@ -49,6 +54,7 @@ impl FieldParams {
             theta: 0.5,
             c_mem: 0.2,
             tau_mem_secs: 2.0,
+            mem_gate_stimulus: 0.0,
             c_glob: 0.0,
             noise_q: 0.0,
             noise_seed: 0,
@@ -70,6 +76,12 @@ impl FieldParams {
         check("theta", "finite", self.theta, true)?;
         check("c_mem", "finite", self.c_mem, true)?;
         check("tau_mem_secs", "finite and > 0 s", self.tau_mem_secs, self.tau_mem_secs > 0.0)?;
+        check(
+            "mem_gate_stimulus",
+            "finite and >= 0 (stimulus units; 0 = off)",
+            self.mem_gate_stimulus,
+            self.mem_gate_stimulus >= 0.0,
+        )?;
         check("c_glob", "finite and >= 0", self.c_glob, self.c_glob >= 0.0)?;
         check("noise_q", "finite and >= 0", self.noise_q, self.noise_q >= 0.0)?;
         check("substeps", ">= 1", f64::from(self.substeps), self.substeps >= 1)?;

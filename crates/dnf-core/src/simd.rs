@@ -42,6 +42,8 @@ pub(crate) struct Euler {
     pub h: f32,
     /// Memory gain.
     pub c_mem: f32,
+    /// `1 / mem_gate_stimulus` (0 = gate off: the gate is exactly 1).
+    pub mem_gate_inv: f32,
     /// Global inhibition of this substep (already summed).
     pub glob: f32,
     /// Noise gain (0 = off).
@@ -65,14 +67,16 @@ pub(crate) struct State<'a> {
 
 multiversion! {
     /// One forward-Euler update of every cell from the same old state, and `f(u)` of the new `u`:
-    /// `u += a (-u + h + s + l - glob + c_mem m) + g n`, `m += a_mem (-m + f(u_old))`, `f = sigmoid(u_new)`;
+    /// `u += a (-u + h + s + l - glob + c_mem m k) + g n`, `m += a_mem (-m + f(u_old))`, `f = sigmoid(u_new)`,
+    /// with the memory's input gate `k = min(1, max(0, 1 - s / mem_gate_stimulus))`;
     /// a new `u` or `m` below [`crate::FLUSH_BELOW`] in magnitude is exactly 0 (a decay never turns subnormal).
     pub(crate) fn euler_sigmoid(s: State<'_>, e: Euler) {
         let n = s.u.len();
         let (u, m, out) = (&mut s.u[..n], &mut s.u_mem[..n], &mut s.output[..n]);
         let (l, st, noise) = (&s.lateral[..n], &s.stimulus[..n], &s.noise[..n]);
         for i in 0..n {
-            let du = e.a * (-u[i] + e.h + st[i] + l[i] - e.glob + e.c_mem * m[i]) + e.noise_gain * noise[i];
+            let gate = (1.0 - st[i] * e.mem_gate_inv).clamp(0.0, 1.0);
+            let du = e.a * (-u[i] + e.h + st[i] + l[i] - e.glob + e.c_mem * m[i] * gate) + e.noise_gain * noise[i];
             m[i] = flush_tiny(m[i] + e.a_mem * (-m[i] + out[i]));
             u[i] = flush_tiny(u[i] + du);
             out[i] = sigmoid_of(u[i], e.beta, e.theta);

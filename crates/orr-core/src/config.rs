@@ -272,8 +272,10 @@ impl RecognizerConfig {
     ///   hits beyond it, and a peak needs its input instead of sustaining itself on the first, often wrong, object;
     /// - `tau_secs` 0.3 and `n_consecutive` 1: the field integrates the noisy cues itself (the lower resting level
     ///   is its evidence threshold), so the n-consecutive rule on top of it only adds delay;
-    /// - `c_mem` -0.4: the memory trace inhibits where the field has been active (habituation) instead of
-    ///   preshaping it, so a held peak lets go when the person turns to another object;
+    /// - `c_mem` -6 gated by the input (`mem_gate_stimulus` 1.0): the memory trace inhibits where the field has
+    ///   been active (habituation) instead of preshaping it, but only where the stimulus is weaker than the
+    ///   normalised attention map's maximum of 1, so a peak the person keeps feeding is not worn down and a peak
+    ///   whose input has left is released fast;
     /// - hit-point variances derived from each ray's length and incidence, gaze floored at 0.06 m^2 (the text's
     ///   "gaze is the broader one"), pointing at Table I's 0.06 m^2;
     /// - the clarification on: after 0.3 s of two objects close in evidence (ambiguity >= 0.5) the referent
@@ -284,7 +286,8 @@ impl RecognizerConfig {
         c.attention.semi_saturation = 0.01;
         c.field.h = -0.45;
         c.field.tau_secs = 0.3;
-        c.field.c_mem = -0.4;
+        c.field.c_mem = -6.0;
+        c.field.mem_gate_stimulus = 1.0;
         c.recognition.n_consecutive = 1;
         c.recognition.clarify_secs = 0.3;
         c.modalities[GAZE].variance_m2 = 0.06;

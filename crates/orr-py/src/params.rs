@@ -17,7 +17,7 @@ impl PyFieldParams {
     /// Every argument defaults to Table I of the paper (the extras off).
     #[new]
     #[pyo3(signature = (*, tau = 0.2, h = -0.05, beta = 50.0, theta = 0.5, c_mem = 0.2, tau_mem = 2.0,
-                        c_glob = 0.0, noise_q = 0.0, noise_seed = 0, substeps = 1))]
+                        mem_gate_stimulus = 0.0, c_glob = 0.0, noise_q = 0.0, noise_seed = 0, substeps = 1))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         tau: f64,
@@ -26,6 +26,7 @@ impl PyFieldParams {
         theta: f64,
         c_mem: f64,
         tau_mem: f64,
+        mem_gate_stimulus: f64,
         c_glob: f64,
         noise_q: f64,
         noise_seed: u64,
@@ -38,6 +39,7 @@ impl PyFieldParams {
             theta,
             c_mem,
             tau_mem_secs: tau_mem,
+            mem_gate_stimulus,
             c_glob,
             noise_q,
             noise_seed,
@@ -89,6 +91,13 @@ impl PyFieldParams {
         self.0.tau_mem_secs
     }
 
+    /// Input gate of the memory, stimulus units (0 = off): the memory acts fully where the stimulus is 0 and not at
+    /// all where it is at least this.
+    #[getter]
+    fn mem_gate_stimulus(&self) -> f64 {
+        self.0.mem_gate_stimulus
+    }
+
     /// Global inhibition per square metre of active output (0 = off).
     #[getter]
     fn c_glob(&self) -> f64 {
@@ -116,9 +125,19 @@ impl PyFieldParams {
     fn __repr__(&self) -> String {
         let p = &self.0;
         format!(
-            "FieldParams(tau={:?}, h={:?}, beta={:?}, theta={:?}, c_mem={:?}, tau_mem={:?}, c_glob={:?}, \
-             noise_q={:?}, noise_seed={}, substeps={})",
-            p.tau_secs, p.h, p.beta, p.theta, p.c_mem, p.tau_mem_secs, p.c_glob, p.noise_q, p.noise_seed, p.substeps
+            "FieldParams(tau={:?}, h={:?}, beta={:?}, theta={:?}, c_mem={:?}, tau_mem={:?}, \
+             mem_gate_stimulus={:?}, c_glob={:?}, noise_q={:?}, noise_seed={}, substeps={})",
+            p.tau_secs,
+            p.h,
+            p.beta,
+            p.theta,
+            p.c_mem,
+            p.tau_mem_secs,
+            p.mem_gate_stimulus,
+            p.c_glob,
+            p.noise_q,
+            p.noise_seed,
+            p.substeps
         )
     }
 }

@@ -77,6 +77,42 @@ fn memory_decays_with_tau_mem_after_its_drive_stops() {
     }
 }
 
+#[test]
+fn the_memory_input_gate_releases_unfed_cells_only_and_is_exactly_off_at_0() {
+    // One Euler step from u = 0.6, u_mem = 0.8 in every cell, no lateral interaction, stimuli from 0 to 2:
+    // u' = u + a (-u + h + s + c_mem m g) with g = clamp(1 - s / mem_gate_stimulus, 0, 1).
+    let grid = Grid::new(1, 6, 0.05).unwrap();
+    let s = [0.0_f32, 0.25, 0.5, 0.75, 1.0, 2.0];
+    let (u0, m0, dt) = (0.6_f32, 0.8_f32, 0.1);
+    let step = |gate: f64| {
+        let p = params(|p| {
+            p.c_mem = -2.0;
+            p.mem_gate_stimulus = gate;
+        });
+        let mut f = Field::new(grid, p, &no_interaction(), Border::Zero, Engine::Direct).unwrap();
+        f.set_state(&[u0; 6], &[m0; 6]).unwrap();
+        f.step(&s, dt).unwrap();
+        f.u().to_vec()
+    };
+    let a = (dt / 0.2) as f32;
+    let expect = |g: f32, s: f32| u0 + a * (-u0 - 0.05 + s + -2.0 * m0 * g);
+    // Off: exactly the ungated update, bit for bit, whatever the stimulus.
+    let off = step(0.0);
+    for (i, &si) in s.iter().enumerate() {
+        assert_eq!(off[i].to_bits(), (u0 + a * (-u0 - 0.05 + si + -2.0 * m0) + 0.0).to_bits(), "cell {i}");
+    }
+    // At 1.0: full inhibition at s = 0, half at s = 0.5, none at and above s = 1.
+    let on = step(1.0);
+    let gates = [1.0, 0.75, 0.5, 0.25, 0.0, 0.0];
+    for (i, (&si, &g)) in s.iter().zip(&gates).enumerate() {
+        assert!((on[i] - expect(g, si)).abs() < 1e-6, "cell {i}: u {} want {}", on[i], expect(g, si));
+    }
+    // A fed cell (s >= the gate) steps as if there were no memory at all; an unfed one as ungated.
+    assert!((on[4] - (u0 + a * (-u0 - 0.05 + 1.0))).abs() < 1e-6);
+    assert_eq!(on[0].to_bits(), off[0].to_bits());
+    assert!(on[3] > off[3] + 0.1, "the gate must lift a fed cell: {} vs {}", on[3], off[3]);
+}
+
 fn competition_field(grid: Grid) -> Field {
     // Local excitation, broader inhibition, and global inhibition: a selection field.
     let k = KernelSpec::Dog { c_exc: 1.0, sigma_exc: Length::Metres(0.1), c_inh: 0.5, sigma_inh: Length::Metres(0.2) }

@@ -11,11 +11,15 @@ fn field() -> Field {
 #[test]
 fn bad_parameters_name_the_parameter_the_rule_and_the_value() {
     type Case = (fn(&mut FieldParams), &'static str);
-    let cases: [Case; 7] = [
+    let cases: [Case; 8] = [
         (|p| p.tau_secs = -1.0, "tau_secs must be finite and > 0 s, got -1"),
         (|p| p.tau_mem_secs = 0.0, "tau_mem_secs must be finite and > 0 s, got 0"),
         (|p| p.beta = f64::NAN, "beta must be finite and > 0, got NaN"),
         (|p| p.h = f64::INFINITY, "h must be finite, got inf"),
+        (
+            |p| p.mem_gate_stimulus = -0.1,
+            "mem_gate_stimulus must be finite and >= 0 (stimulus units; 0 = off), got -0.1",
+        ),
         (|p| p.c_glob = -0.5, "c_glob must be finite and >= 0, got -0.5"),
         (|p| p.noise_q = -1.0, "noise_q must be finite and >= 0, got -1"),
         (|p| p.substeps = 0, "substeps must be >= 1, got 0"),

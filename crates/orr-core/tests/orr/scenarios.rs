@@ -424,7 +424,8 @@ fn max_ambiguity_waits_while_the_runner_up_is_close_and_commits_once_the_peak_is
 #[test]
 fn a_habituating_memory_lets_a_held_peak_go_sooner_than_a_preshaping_one() {
     // Hold object 2 for 5 s, then turn to its 21.6 cm neighbour 1 with offset gaze (0.3 m beyond, the head's
-    // undershoot): ticks until 1 is recognised, with the default's c_mem -0.4 and with the paper's +0.2.
+    // undershoot): ticks until 1 is recognised, with the default's c_mem -6 and with the paper's +0.2 (both under
+    // the default's input gate).
     let switch_ticks = |c_mem: f64| {
         let mut config = RecognizerConfig::default();
         config.field.c_mem = c_mem;
@@ -443,12 +444,13 @@ fn a_habituating_memory_lets_a_held_peak_go_sooner_than_a_preshaping_one() {
 
 #[test]
 fn a_held_reference_stays_recognised_under_the_habituating_memory() {
-    // The default's memory inhibits where the field has been active (c_mem -0.4): it must let a held peak go when
-    // the input moves, not while the person keeps referring. 20 s of steady pointing and gaze (gaze 0.3 m beyond,
-    // the head's undershoot), and gaze alone: once recognised, the field's peak names the object at every tick.
-    // (At c_mem -0.9 and below the peak under steady gaze alone habituates, sinks below threshold and re-forms
-    // every few seconds; the recognised object then stays only because recognition keeps it while cues are
-    // active, and an object re-listed under a new id waits seconds for the next peak. docs/EVALUATION.md.)
+    // The default's memory inhibits where the field has been active (c_mem -6), gated by the input
+    // (mem_gate_stimulus 1): it must let a held peak go when the input moves, not while the person keeps
+    // referring. 20 s of steady pointing and gaze (gaze 0.3 m beyond, the head's undershoot), and gaze alone: once
+    // recognised, the field's peak names the object at every tick. (Without the gate, at c_mem -0.9 and below,
+    // the peak under steady gaze alone habituates, sinks below threshold and re-forms every few seconds; the
+    // recognised object then stays only because recognition keeps it while cues are active, and an object
+    // re-listed under a new id waits seconds for the next peak. docs/EVALUATION.md.)
     for cues_of in [
         (|a: (f64, f64)| vec![(POINTING, a), (GAZE, (a.0, a.1 + 0.3))]) as fn((f64, f64)) -> Vec<(usize, (f64, f64))>,
         |a| vec![(GAZE, a)],
@@ -465,6 +467,14 @@ fn a_held_reference_stays_recognised_under_the_habituating_memory() {
             );
         }
     }
+    // The gate is what holds it: the same memory without the gate loses the peak under steady gaze alone.
+    let mut ungated = RecognizerConfig::default();
+    ungated.field.mem_gate_stimulus = 0.0;
+    let mut rec = recognizer_with(ungated, false);
+    let cues = [(GAZE, centre(&rec, 2))];
+    let first = ticks_to_recognise(&mut rec, &cues, 2, 20).expect("recognised without the gate too");
+    let lost = (first..200).filter(|_| tick(&mut rec, &cues).candidate_id != Some(2)).count();
+    assert!(lost > 0, "without the gate the peak under steady gaze must habituate away at some tick");
 }
 
 #[test]

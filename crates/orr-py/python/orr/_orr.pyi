@@ -56,6 +56,7 @@ class FieldParams:
         theta: float = 0.5,
         c_mem: float = 0.2,
         tau_mem: float = 2.0,
+        mem_gate_stimulus: float = 0.0,
         c_glob: float = 0.0,
         noise_q: float = 0.0,
         noise_seed: int = 0,
@@ -75,6 +76,8 @@ class FieldParams:
     def c_mem(self) -> float: ...
     @property
     def tau_mem(self) -> float: ...
+    @property
+    def mem_gate_stimulus(self) -> float: ...
     @property
     def c_glob(self) -> float: ...
     @property
