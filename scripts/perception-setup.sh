@@ -8,6 +8,8 @@
 # mediapipe 0.10.21 has wheels for CPython 3.9-3.12 only: on another Python this prints why and exits 0,
 # and the perception tests skip with the same reason. Idempotent: installs only when the pins change.
 set -euo pipefail
+# shellcheck source=scripts/apt.sh
+source "$(dirname "${BASH_SOURCE[0]}")/apt.sh"
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 vpy="$root/.venv/bin/python"
@@ -35,22 +37,5 @@ if [ "$(cat "$stamp" 2>/dev/null || true)" != "${pins[*]}" ]; then
 fi
 # Debian packages for the --preview test: apt-get runs only when one is missing.
 packages=(xvfb xauth imagemagick xdotool)
-missing=()
-for p in "${packages[@]}"; do
-    if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q '^install ok installed$'; then
-        missing+=("$p")
-    fi
-done
-if [ "${#missing[@]}" -gt 0 ]; then
-    if ! command -v apt-get >/dev/null; then
-        echo "perception-setup: missing ${missing[*]} and no apt-get: the --preview tests will skip" >&2
-    else
-        sudo=()
-        if [ "$(id -u)" -ne 0 ]; then sudo=(sudo); fi
-        echo "perception-setup: installing ${missing[*]}"
-        export DEBIAN_FRONTEND=noninteractive
-        "${sudo[@]}" apt-get update -qq >/dev/null
-        "${sudo[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
-    fi
-fi
+apt_install_missing perception-setup "${packages[@]}" || echo "perception-setup: without them the --preview tests skip" >&2
 "$vpy" -c 'import mediapipe, cv2; print(f"perception-setup: mediapipe {mediapipe.__version__}, OpenCV {cv2.__version__}")'

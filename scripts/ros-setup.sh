@@ -13,6 +13,8 @@
 #
 # ORR_PY_PROFILE picks the cargo profile of the wheel, as in scripts/py-setup.sh (default release).
 set -euo pipefail
+# shellcheck source=scripts/apt.sh
+source "$(dirname "${BASH_SOURCE[0]}")/apt.sh"
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 venv="$root/.venv-ros"
@@ -23,24 +25,10 @@ syspy=/usr/bin/python3
 #    Debian's python.
 packages=(ros-core rospack-tools python3-rospy python3-geometry-msgs python3-visualization-msgs python3-nav-msgs
     python3-std-msgs python3-venv)
-missing=()
-for p in "${packages[@]}"; do
-    if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q '^install ok installed$'; then
-        missing+=("$p")
-    fi
-done
-if [ "${#missing[@]}" -gt 0 ]; then
-    if ! command -v apt-get >/dev/null; then
-        echo "ros-setup: missing ${missing[*]} and no apt-get: install ROS 1 by hand (docs/ROS.md)" >&2
-        exit 1
-    fi
-    sudo=()
-    if [ "$(id -u)" -ne 0 ]; then sudo=(sudo); fi
-    echo "ros-setup: installing ${missing[*]}"
-    export DEBIAN_FRONTEND=noninteractive
-    "${sudo[@]}" apt-get update -qq >/dev/null
-    "${sudo[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
-fi
+apt_install_missing ros-setup "${packages[@]}" || {
+    echo "ros-setup: install ROS 1 by hand (docs/ROS.md)" >&2
+    exit 1
+}
 "$syspy" -c 'import rospy, geometry_msgs.msg, visualization_msgs.msg, nav_msgs.msg, std_msgs.msg' || {
     echo "ros-setup: $syspy cannot import rospy and the message packages" >&2
     exit 1

@@ -10,26 +10,14 @@
 #
 #   scripts/test-setup.sh
 set -euo pipefail
+# shellcheck source=scripts/apt.sh
+source "$(dirname "${BASH_SOURCE[0]}")/apt.sh"
 
 packages=(faketime util-linux)
-missing=()
-for p in "${packages[@]}"; do
-    if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q '^install ok installed$'; then
-        missing+=("$p")
-    fi
-done
-if [ "${#missing[@]}" -gt 0 ]; then
-    if ! command -v apt-get >/dev/null; then
-        echo "test-setup: missing ${missing[*]} and no apt-get: install libfaketime and util-linux by hand" >&2
-        exit 1
-    fi
-    sudo=()
-    if [ "$(id -u)" -ne 0 ]; then sudo=(sudo); fi
-    echo "test-setup: installing ${missing[*]}"
-    export DEBIAN_FRONTEND=noninteractive
-    "${sudo[@]}" apt-get update -qq >/dev/null
-    "${sudo[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
-fi
+apt_install_missing test-setup "${packages[@]}" || {
+    echo "test-setup: install libfaketime and util-linux by hand" >&2
+    exit 1
+}
 lib="/usr/lib/$(uname -m)-linux-gnu/faketime/libfaketime.so.1"
 if [ ! -f "$lib" ]; then
     echo "test-setup: $lib is missing after installing faketime" >&2
