@@ -83,14 +83,17 @@ fn run(args: &RunArgs) -> Result<()> {
         plot_to(&args.out, "success.png", |p| plot::success_bars(&eval, p))?;
         plot_to(&args.out, "ttr.png", |p| plot::ttr_cdf(&eval, p))?;
     }
-    eprintln!(
-        "{} trials x {} methods in {secs:.1} s on {} threads; files in {}",
-        trials * 4,
-        methods.len(),
-        rayon::current_num_threads(),
-        args.out.display()
-    );
+    done(trials * 4, methods.len(), secs, &args.out);
     Ok(())
+}
+
+/// The last line of a run: what was done, how fast, and where the files are.
+fn done(trials: usize, methods: usize, secs: f64, out: &Path) {
+    eprintln!(
+        "{trials} trials x {methods} methods in {secs:.1} s on {} threads; files in {}",
+        rayon::current_num_threads(),
+        out.display()
+    );
 }
 
 fn run_curves(args: &RunArgs) -> Result<()> {
@@ -156,13 +159,7 @@ fn run_switching(args: &SwitchingArgs) -> Result<()> {
     println!("{text}");
     write(&args.out, "switching.md", &format!("<!-- {command} -->\n\n{text}"))?;
     write(&args.out, "switching.csv", &report::switching_csv(&eval))?;
-    eprintln!(
-        "{} trials x {} methods in {secs:.1} s on {} threads; files in {}",
-        trials * 4,
-        methods.len(),
-        rayon::current_num_threads(),
-        args.out.display()
-    );
+    done(trials * 4, methods.len(), secs, &args.out);
     Ok(())
 }
 
