@@ -23,13 +23,7 @@ fn est(e: Option<Estimate>, digits: usize) -> String {
 /// Table II side by side: one row per condition, the paper's groups A and B, then each method's success rate at the
 /// end of the hold with its 95 % Wilson interval, in percent.
 pub fn success_table(eval: &Evaluation) -> String {
-    let mut s = String::from("| condition | paper A | paper B |");
-    for m in &eval.methods {
-        let _ = write!(s, " {m} |");
-    }
-    s.push_str("\n|---|---|---|");
-    s.push_str(&"---|".repeat(eval.methods.len()));
-    s.push('\n');
+    let mut s = method_table_header(eval, &["condition", "paper A", "paper B"]);
     for (c, cond) in conditions().iter().enumerate() {
         let (a, b) = PAPER_TABLE_II[c];
         let _ = write!(s, "| {} | {a:.2} | {b:.2} |", condition_label(cond));
@@ -42,17 +36,23 @@ pub fn success_table(eval: &Evaluation) -> String {
     s
 }
 
+/// A Markdown table's header: the `columns`, then one column per method.
+fn method_table_header(eval: &Evaluation, columns: &[&str]) -> String {
+    let mut s = format!("| {} |", columns.join(" | "));
+    for m in &eval.methods {
+        let _ = write!(s, " {m} |");
+    }
+    s.push_str("\n|");
+    s.push_str(&"---|".repeat(columns.len() + eval.methods.len()));
+    s.push('\n');
+    s
+}
+
 /// The headline: one row per condition, the paper's groups A and B (their success rates; the paper's robot acted on
 /// its first recognition), then each method's first recognised correct % with its Wilson interval and its median
 /// time to recognition.
 pub fn first_correct_table(eval: &Evaluation) -> String {
-    let mut s = String::from("| condition | paper A | paper B |");
-    for m in &eval.methods {
-        let _ = write!(s, " {m} |");
-    }
-    s.push_str("\n|---|---|---|");
-    s.push_str(&"---|".repeat(eval.methods.len()));
-    s.push('\n');
+    let mut s = method_table_header(eval, &["condition", "paper A", "paper B"]);
     for (c, cond) in conditions().iter().enumerate() {
         let (a, b) = PAPER_TABLE_II[c];
         let _ = write!(s, "| {} | {a:.2} | {b:.2} |", condition_label(cond));
@@ -156,13 +156,7 @@ fn metrics_csv(eval: &Evaluation, paper: bool) -> String {
 /// (success at the end of its hold) with its Wilson interval, @ the median time to switch (from the movement's
 /// onset to the first tick deciding the new object, over the switches made at all).
 pub fn switching_table(eval: &Evaluation) -> String {
-    let mut s = String::from("| condition |");
-    for m in &eval.methods {
-        let _ = write!(s, " {m} |");
-    }
-    s.push_str("\n|---|");
-    s.push_str(&"---|".repeat(eval.methods.len()));
-    s.push('\n');
+    let mut s = method_table_header(eval, &["condition"]);
     for (c, cond) in conditions().iter().enumerate() {
         let _ = write!(s, "| {} |", condition_label(cond));
         for m in 0..eval.methods.len() {
