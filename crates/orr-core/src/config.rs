@@ -60,6 +60,20 @@ pub enum VarianceMode {
     Derived,
 }
 
+/// Which cues of a modality drive the field at a tick.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CuesPerTick {
+    /// The modality's latest cue (the paper): of two frames between ticks, the older is never used.
+    #[default]
+    Latest,
+    /// Every cue the modality delivered since the previous tick, each with `1/k` of its weight when there are
+    /// `k` (the mean of their Gaussians, so the modality's total weight is the same); a modality with no new cue
+    /// drives with its latest, as in `Latest`, until `cue_timeout_secs`. Beyond the paper: a head-pose estimator at
+    /// 15-30 Hz delivers 1.5-3 frames per 0.1 s tick, and `Latest` throws all but one away.
+    All,
+}
+
 /// A cue source: data, not a code path. Cues name their modality by index into the configured list.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -177,6 +191,9 @@ pub struct RecognizerConfig {
     pub dt_secs: f64,
     /// A cue older than this stops stimulating, seconds.
     pub cue_timeout_secs: f64,
+    /// Which of a modality's cues drive the field at a tick: its latest (the paper) or every one since the
+    /// previous tick.
+    pub cues_per_tick: CuesPerTick,
     /// Hit points up to this far outside the table are kept (their Gaussian still reaches it), metres.
     pub off_table_margin_m: f64,
     /// At most this many people are tracked at once (each has a field of its own).
@@ -228,6 +245,7 @@ impl RecognizerConfig {
         Self {
             dt_secs: 0.1,
             cue_timeout_secs: 1.0,
+            cues_per_tick: CuesPerTick::Latest,
             off_table_margin_m: 0.25,
             max_persons: 8,
             person_forget_secs: 30.0,
@@ -278,6 +296,8 @@ impl RecognizerConfig {
     ///   whose input has left is released fast;
     /// - hit-point variances derived from each ray's length and incidence, gaze floored at 0.06 m^2 (the text's
     ///   "gaze is the broader one"), pointing at Table I's 0.06 m^2;
+    /// - every cue since the previous tick drives the field (`cues_per_tick` all), not only each modality's
+    ///   latest: at 15 Hz gaze a third of the frames were never used;
     /// - the clarification on: after 0.3 s of two objects close in evidence (ambiguity >= 0.5) the referent
     ///   names both.
     pub fn recommended() -> Self {
@@ -290,6 +310,7 @@ impl RecognizerConfig {
         c.field.mem_gate_stimulus = 1.0;
         c.recognition.n_consecutive = 1;
         c.recognition.clarify_secs = 0.3;
+        c.cues_per_tick = CuesPerTick::All;
         c.modalities[GAZE].variance_m2 = 0.06;
         for m in &mut c.modalities {
             m.variance_mode = VarianceMode::Derived;

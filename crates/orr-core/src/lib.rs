@@ -32,14 +32,14 @@ mod maps;
 mod recognizer;
 
 pub use config::{
-    AttentionConfig, ConfigError, GAZE, ModalityConfig, Normalization, ObjectMapConfig, POINTING, RecognitionConfig,
-    RecognizerConfig, TableConfig, VarianceMode,
+    AttentionConfig, ConfigError, CuesPerTick, GAZE, ModalityConfig, Normalization, ObjectMapConfig, POINTING,
+    RecognitionConfig, RecognizerConfig, TableConfig, VarianceMode,
 };
 pub use error::{CueError, ObjectError, TimeError};
 pub use geometry::{
     Hit, MIN_DIRECTION_NORM, MIN_INCIDENCE_RAD, Miss, Ray, RigidTransform, compensate_undershoot, derived_variance_m2,
     gaze_ray_from_head_pose, pointing_ray,
 };
-pub use recognizer::{Cue, CueGeometry, Frame, Object, Observation, Recognizer, Referent, State};
+pub use recognizer::{Cue, CueGeometry, Frame, MAX_CUES_PER_TICK, Object, Observation, Recognizer, Referent, State};
 
 pub use dnf_core;

@@ -8,8 +8,8 @@ use nalgebra::Isometry3;
 use crate::geometry::derived_variance_m2;
 use crate::maps::{attention_map, gesture_map, object_map, region};
 use crate::{
-    ConfigError, CueError, Miss, ObjectError, Ray, RecognitionConfig, RecognizerConfig, TimeError, VarianceMode,
-    compensate_undershoot,
+    ConfigError, CueError, CuesPerTick, Miss, ObjectError, Ray, RecognitionConfig, RecognizerConfig, TimeError,
+    VarianceMode, compensate_undershoot,
 };
 
 /// An object on the table.
@@ -214,6 +214,10 @@ pub struct Referent {
     pub peak_u: f32,
 }
 
+/// At most this many cues per modality and person wait for the next tick (`CuesPerTick::All`); beyond it the
+/// oldest is dropped, so a caller that never ticks cannot grow the recogniser without bound.
+pub const MAX_CUES_PER_TICK: usize = 32;
+
 #[derive(Debug, Clone, Copy)]
 struct ActiveCue {
     stamp_ns: i64,
@@ -226,7 +230,10 @@ struct ActiveCue {
 #[derive(Debug)]
 struct Person {
     field: Field,
+    /// Each modality's latest cue, while it is within the timeout.
     cues: Vec<Option<ActiveCue>>,
+    /// Each modality's cues since the previous tick (`CuesPerTick::All` only; at most [`MAX_CUES_PER_TICK`]).
+    fresh: Vec<Vec<ActiveCue>>,
     stimulus: Vec<f32>,
     candidate: Option<u32>,
     /// Field time the candidate has been selected without a break, nanoseconds.
@@ -324,7 +331,7 @@ impl Recognizer {
         self.now_ns = self.now_ns.saturating_add(delta_ns);
         for p in self.persons.values_mut() {
             p.last_active_ns = p.last_active_ns.saturating_add(delta_ns);
-            for c in p.cues.iter_mut().flatten() {
+            for c in p.cues.iter_mut().flatten().chain(p.fresh.iter_mut().flatten()) {
                 c.stamp_ns = c.stamp_ns.saturating_add(delta_ns);
             }
         }
@@ -427,7 +434,8 @@ impl Recognizer {
     }
 
     /// Takes in one cue. One that lands on the table stimulates until it is replaced by a newer cue of the same
-    /// person and modality or is older than `cue_timeout_secs`: [`Observation::Hit`]. One that misses the table
+    /// person and modality or is older than `cue_timeout_secs`: [`Observation::Hit`]; with `cues_per_tick` all,
+    /// every cue of a modality since the previous tick drives the next tick, each with its share of the weight. One that misses the table
     /// (a ray parallel to it or pointing away, a hit point beyond the margin) is an ordinary outcome, not an
     /// error: [`Observation::Miss`], and the state is untouched.
     ///
@@ -496,6 +504,7 @@ impl Recognizer {
                 Person {
                     field,
                     cues: vec![None; count],
+                    fresh: vec![Vec::new(); count],
                     stimulus: vec![0.0; self.grid.cells()],
                     candidate: None,
                     streak_ns: 0,
@@ -508,6 +517,13 @@ impl Recognizer {
         }
         if let Some(p) = self.persons.get_mut(&cue.person_id) {
             p.cues[cue.modality] = Some(active);
+            if self.config.cues_per_tick == CuesPerTick::All {
+                let fresh = &mut p.fresh[cue.modality];
+                if fresh.len() == MAX_CUES_PER_TICK {
+                    fresh.remove(0);
+                }
+                fresh.push(active);
+            }
         }
         Ok(Observation::Hit { x_m, y_m })
     }
@@ -592,6 +608,9 @@ impl Recognizer {
         for p in self.persons.values_mut() {
             // Cannot fail: the same parameters were just accepted for the blank field.
             p.field.set_params(config.field).map_err(invalid)?;
+            if config.cues_per_tick == CuesPerTick::Latest {
+                p.fresh.iter_mut().for_each(Vec::clear);
+            }
         }
         self.table_from_camera = config.table_from_camera.isometry();
         self.config = config;
@@ -656,8 +675,16 @@ impl Recognizer {
     /// Builds the person's attention map (Eq. 5 and 6, maps.rs) and steps their field with it; returns whether any
     /// cue is active.
     fn stimulate(&mut self, p: &mut Person, dt_secs: f64) -> bool {
-        let cues = p.cues.iter().flatten().map(|c| ((c.x_m, c.y_m), c.variance_m2, c.weight));
+        // A modality's cues since the previous tick share its weight; without two or more, its latest drives.
+        let cues = p.cues.iter().zip(&p.fresh).flat_map(|(latest, fresh)| {
+            let (cues, share) = match fresh.len() {
+                0 | 1 => (latest.as_slice(), 1.0),
+                k => (fresh.as_slice(), 1.0 / k as f32),
+            };
+            cues.iter().map(move |c| ((c.x_m, c.y_m), c.variance_m2, c.weight * share))
+        });
         let total_weight = gesture_map(&self.grid, cues, (&mut self.gx, &mut self.gy), &mut self.gesture);
+        p.fresh.iter_mut().for_each(Vec::clear);
         attention_map(&self.gesture, total_weight, &self.object_map, &self.config.attention, &mut p.stimulus);
         // A stimulus of the field's own size built from finite numbers cannot be refused.
         let _ = p.field.step(&p.stimulus, dt_secs);
@@ -730,10 +757,14 @@ struct Evidence {
 impl Person {
     /// A cue older than the timeout stops stimulating.
     fn expire_cues(&mut self, now_ns: i64, timeout_ns: i64) {
+        let stale = |c: &ActiveCue| now_ns.saturating_sub(c.stamp_ns) > timeout_ns;
         for slot in &mut self.cues {
-            if slot.is_some_and(|c| now_ns.saturating_sub(c.stamp_ns) > timeout_ns) {
+            if slot.as_ref().is_some_and(stale) {
                 *slot = None;
             }
+        }
+        for fresh in &mut self.fresh {
+            fresh.retain(|c| !stale(c));
         }
     }
 

@@ -125,7 +125,10 @@ pub fn run(options: &DemoOptions) -> anyhow::Result<()> {
     object_pub.send_copy(ObjectList::from_objects(t0, &wire_objects)?)?;
     object_notifier.notify()?;
     let targets: Vec<u32> = scene.objects.iter().map(|o| o.id).collect();
-    let mut person = Person::new(PersonParams::default(), scene, options.seed)?;
+    let params = PersonParams::default();
+    // The person starts to move this long after deciding, and arrives this long after that.
+    let arrive_ns = ((params.reaction_secs + params.movement_secs) * 1e9).round() as i64;
+    let mut person = Person::new(params, scene, options.seed)?;
     let step_ns = (options.secs_per_object * 1e9) as i64;
     let end_ns = step_ns * targets.len() as i64;
     let tail_ns = 2_000_000_000;
@@ -254,10 +257,12 @@ pub fn run(options: &DemoOptions) -> anyhow::Result<()> {
             Some(t) => {
                 correct += 1;
                 println!(
-                    "  object {} {:<14} recognized {:.2} s after the person began to refer{wrong}",
+                    "  object {} {:<14} recognized {:.2} s after the person began to refer ({:.2} s after the head and \
+                     arm arrived){wrong}",
                     w.target,
                     label(w.target),
-                    (t - w.start_ns) as f64 * 1e-9
+                    (t - w.start_ns) as f64 * 1e-9,
+                    (t - w.start_ns - arrive_ns) as f64 * 1e-9
                 );
             }
             None => println!("  object {} {:<14} NOT recognized{wrong}", w.target, label(w.target)),

@@ -47,7 +47,7 @@ pub fn curve_methods() -> Vec<(String, String, bool, MethodSpec)> {
     let mut out = Vec::new();
     let rec = presets::recommended();
     for tau in [0.2, 0.3, 0.4, 0.5] {
-        for h in [-0.35, -0.45, -0.5] {
+        for h in [-0.35, -0.42, -0.45, -0.5] {
             let mut c = rec.clone();
             c.field.tau_secs = tau;
             c.field.h = h;

@@ -56,3 +56,70 @@ fn the_gesture_map_is_normalised_and_zero_without_cues() {
     }
     assert!(rec.attention(0).unwrap().iter().all(|&s| s == 0.0));
 }
+
+/// Two objects 1.5 m apart (so that the tail of one Gaussian is exactly 0 at the other) under the paper preset (no normalisation, so the attention map is the plain weighted
+/// mean of the cues' Gaussians) with `cues_per_tick` set as given.
+fn two_objects(cues_per_tick: orr_core::CuesPerTick) -> Recognizer {
+    let mut config = RecognizerConfig::paper();
+    config.cues_per_tick = cues_per_tick;
+    let mut rec = Recognizer::new(config).unwrap();
+    rec.set_objects(&[Object::new(1, 0.225, 0.525, 0.04), Object::new(2, 1.725, 0.525, 0.04)]).unwrap();
+    rec
+}
+
+fn attention_at(rec: &Recognizer, x_m: f64, y_m: f64) -> f32 {
+    let (row, col) = rec.grid().cell_at(x_m, y_m).unwrap();
+    rec.attention(0).unwrap()[row * rec.grid().cols + col]
+}
+
+#[test]
+fn with_every_cue_per_tick_two_frames_between_ticks_share_the_modality_weight() {
+    use orr_core::CuesPerTick;
+    let frames = |rec: &mut Recognizer| {
+        rec.observe(Cue::point(GAZE, 0.225, 0.525).at(30_000_000)).unwrap();
+        rec.observe(Cue::point(GAZE, 1.725, 0.525).at(60_000_000)).unwrap();
+        rec.step_at(100_000_000).unwrap();
+    };
+    let mut latest = two_objects(CuesPerTick::Latest);
+    frames(&mut latest);
+    let mut all = two_objects(CuesPerTick::All);
+    frames(&mut all);
+    // Latest: the older frame is lost. All: each frame drives with half the weight.
+    assert_eq!(attention_at(&latest, 0.225, 0.525), 0.0);
+    let (a, b) = (attention_at(&all, 0.225, 0.525), attention_at(&all, 1.725, 0.525));
+    let full = attention_at(&latest, 1.725, 0.525);
+    assert!(full > 0.5 && (a - b).abs() < 1e-6 && (a - full / 2.0).abs() < 1e-3, "{a} {b} {full}");
+    // With no new frame at the next tick, the latest drives alone and at full weight, as under Latest.
+    all.step_at(200_000_000).unwrap();
+    assert_eq!(attention_at(&all, 0.225, 0.525), 0.0);
+    assert!((attention_at(&all, 1.725, 0.525) - full).abs() < 1e-6);
+}
+
+#[test]
+fn a_caller_that_never_ticks_keeps_only_the_newest_cues_per_tick() {
+    use orr_core::{CuesPerTick, MAX_CUES_PER_TICK};
+    let mut rec = two_objects(CuesPerTick::All);
+    // A few frames at object 1, then a full tick's worth at object 2: the oldest fall out, so object 1 gets none.
+    let mut stamp = 0;
+    for (x_m, count) in [(0.225, 8), (1.725, MAX_CUES_PER_TICK)] {
+        for _ in 0..count {
+            stamp += 1_000_000;
+            rec.observe(Cue::point(GAZE, x_m, 0.525).at(stamp)).unwrap();
+        }
+    }
+    rec.step_at(stamp).unwrap();
+    assert_eq!(attention_at(&rec, 0.225, 0.525), 0.0);
+    assert!(attention_at(&rec, 1.725, 0.525) > 0.5);
+}
+
+#[test]
+fn cues_waiting_for_a_tick_expire_with_the_timeout() {
+    use orr_core::CuesPerTick;
+    let mut rec = two_objects(CuesPerTick::All);
+    rec.observe(Cue::point(GAZE, 0.225, 0.525).at(10_000_000)).unwrap();
+    rec.observe(Cue::point(GAZE, 1.725, 0.525).at(20_000_000)).unwrap();
+    // The first tick comes after the 1 s timeout: neither frame drives, the person is idle.
+    let referents = rec.step_at(2_000_000_000).unwrap().to_vec();
+    assert_eq!(referents[0].state, orr_core::State::Idle);
+    assert!(rec.attention(0).unwrap().iter().all(|&s| s == 0.0));
+}
