@@ -434,10 +434,10 @@ impl Recognizer {
     }
 
     /// Takes in one cue. One that lands on the table stimulates until it is replaced by a newer cue of the same
-    /// person and modality or is older than `cue_timeout_secs`: [`Observation::Hit`]; with `cues_per_tick` all,
-    /// every cue of a modality since the previous tick drives the next tick, each with its share of the weight. One that misses the table
-    /// (a ray parallel to it or pointing away, a hit point beyond the margin) is an ordinary outcome, not an
-    /// error: [`Observation::Miss`], and the state is untouched.
+    /// person and modality or is older than `cue_timeout_secs`: [`Observation::Hit`] (with `cues_per_tick` all,
+    /// every cue of a modality since the previous tick drives the next tick, each with its share of the weight).
+    /// One that misses the table (a ray parallel to it or pointing away, a hit point beyond the margin) is an
+    /// ordinary outcome, not an error: [`Observation::Miss`], and the state is untouched.
     ///
     /// # Errors
     /// [`CueError`] for malformed input (non-finite values, a zero direction, an unknown modality, a person beyond
