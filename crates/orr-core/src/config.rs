@@ -333,6 +333,49 @@ impl RecognizerConfig {
         Ok(config)
     }
 
+    /// This config with `settings` applied and validated: each a dotted key of the `[recognizer]` table as
+    /// `orr-daemon` names its parameters, without the `recognizer.` prefix (`field.h`,
+    /// `modalities[0].variance_m2`), and a TOML value (`-0.42`, `"all"`, `true`, `[1.0, 1.25, 0.4]`); an integer
+    /// sets a number key.
+    ///
+    /// ```
+    /// use orr_core::RecognizerConfig;
+    ///
+    /// let c = RecognizerConfig::recommended().with_settings([("field.h", "-0.42"), ("modalities[0].weight", "2")])?;
+    /// assert_eq!((c.field.h, c.modalities[0].weight), (-0.42, 2.0));
+    /// # Ok::<(), orr_core::ConfigError>(())
+    /// ```
+    ///
+    /// # Errors
+    /// [`ConfigError::Invalid`] naming a key that is not a leaf of the table, [`ConfigError::Parse`] for a value
+    /// that is not TOML or not of the key's type, and whatever [`RecognizerConfig::validate`] refuses.
+    pub fn with_settings<'a>(
+        &self,
+        settings: impl IntoIterator<Item = (&'a str, &'a str)>,
+    ) -> Result<Self, ConfigError> {
+        let mut table: toml::Table =
+            toml::from_str(&toml::to_string(self).map_err(|e| ConfigError::Parse(e.to_string()))?)
+                .map_err(|e| ConfigError::Parse(e.to_string()))?;
+        for (key, value) in settings {
+            let parsed: toml::Table = toml::from_str(&format!("v = {value}"))
+                .map_err(|e| ConfigError::Parse(format!("{key} = {value}: not a TOML value ({e})")))?;
+            let Some(slot) = toml_leaf_mut(&mut table, key) else {
+                return Err(ConfigError::Invalid {
+                    key: format!("recognizer.{key}"),
+                    reason: "is not a key of the [recognizer] table (e.g. field.h, modalities[0].variance_m2)".into(),
+                });
+            };
+            *slot = match (&*slot, parsed.get("v")) {
+                (toml::Value::Float(_), Some(toml::Value::Integer(i))) => toml::Value::Float(*i as f64),
+                (_, Some(v)) => v.clone(),
+                (_, None) => unreachable!("`v = ...` parsed into a table without `v`"),
+            };
+        }
+        let config = Self::deserialize(table).map_err(|e| ConfigError::Parse(format!("in [recognizer]: {e}")))?;
+        config.validate()?;
+        Ok(config)
+    }
+
     /// The config as a TOML document with a `[recognizer]` table.
     pub fn to_toml_string(&self) -> String {
         #[derive(Serialize)]
@@ -504,4 +547,26 @@ impl RecognizerConfig {
         }
         Ok(())
     }
+}
+
+/// The leaf value at a dotted key of a TOML document (`field.h`, `modalities[0].variance_m2`: a table's key, or
+/// `name[i]` for the i-th table of an array of tables), or `None` if there is no such leaf.
+pub fn toml_leaf_mut<'a>(doc: &'a mut toml::Table, key: &str) -> Option<&'a mut toml::Value> {
+    let mut parts = key.split('.').peekable();
+    let mut table = doc;
+    while let Some(part) = parts.next() {
+        let (name, index) = match part.split_once('[') {
+            Some((name, rest)) => (name, Some(rest.strip_suffix(']')?.parse::<usize>().ok()?)),
+            None => (part, None),
+        };
+        if parts.peek().is_none() {
+            return if index.is_none() { table.get_mut(name) } else { None };
+        }
+        table = match (table.get_mut(name)?, index) {
+            (toml::Value::Table(t), None) => t,
+            (toml::Value::Array(a), Some(i)) => a.get_mut(i)?.as_table_mut()?,
+            _ => return None,
+        };
+    }
+    None
 }

@@ -33,7 +33,7 @@ mod recognizer;
 
 pub use config::{
     AttentionConfig, ConfigError, CuesPerTick, GAZE, ModalityConfig, Normalization, ObjectMapConfig, POINTING,
-    RecognitionConfig, RecognizerConfig, TableConfig, VarianceMode,
+    RecognitionConfig, RecognizerConfig, TableConfig, VarianceMode, toml_leaf_mut,
 };
 pub use error::{CueError, ObjectError, TimeError};
 pub use geometry::{

@@ -164,29 +164,9 @@ fn kind(v: &toml::Value) -> String {
     }
 }
 
-/// Sets one dotted key (as [`leaves`] names it) in a TOML document.
+/// Sets one dotted key (as [`leaves`] names it) in a TOML document; whether it was there to set.
 fn set_key(doc: &mut toml::Table, name: &str, value: toml::Value) -> bool {
-    let mut parts = name.split('.').peekable();
-    let mut table = doc;
-    while let Some(part) = parts.next() {
-        let (key, index) = match part.split_once('[') {
-            Some((k, rest)) => (k, rest.trim_end_matches(']').parse::<usize>().ok()),
-            None => (part, None),
-        };
-        if parts.peek().is_none() {
-            return index.is_none() && table.insert(key.to_owned(), value).is_some();
-        }
-        let next = match (table.get_mut(key), index) {
-            (Some(toml::Value::Table(t)), None) => t,
-            (Some(toml::Value::Array(a)), Some(i)) => match a.get_mut(i) {
-                Some(toml::Value::Table(t)) => t,
-                _ => return false,
-            },
-            _ => return false,
-        };
-        table = next;
-    }
-    false
+    orr_core::toml_leaf_mut(doc, name).map(|slot| *slot = value).is_some()
 }
 
 /// `current` with the parameters set, validated like a config file and against a running recogniser.

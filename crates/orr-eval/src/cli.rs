@@ -25,6 +25,55 @@ pub enum Command {
     /// Following the person from one object to the next: trials of several references, every method scored on
     /// the later ones (Markdown and CSV into --out).
     Switching(SwitchingArgs),
+    /// Variants of a field preset, each with its settings changed, on the first reference and on switching:
+    /// a Markdown table on stdout (no files). How presets are chosen; by default on the selection people.
+    Try(TryArgs),
+}
+
+/// Options of `try`.
+#[derive(Debug, clap::Args)]
+pub struct TryArgs {
+    /// Each variant: `LABEL: KEY=VALUE ...` or `KEY=VALUE ...`, keys of the `[recognizer]` table as `orr-daemon`
+    /// names them (`field.h=-0.42`, `cues_per_tick="latest"`, `modalities[0].variance_m2=0.03`); an empty
+    /// variant is the preset itself.
+    #[arg(required = true)]
+    pub variants: Vec<String>,
+    /// The preset the settings change.
+    #[arg(long, value_enum, default_value = "recommended")]
+    pub base: Base,
+    /// Trials per condition for the first reference.
+    #[arg(long, default_value_t = 200)]
+    pub trials: usize,
+    /// Trials per condition for switching (of --references references each; 0: no switching).
+    #[arg(long, default_value_t = 100)]
+    pub switch_trials: usize,
+    /// References per switching trial (>= 2).
+    #[arg(long, default_value_t = 4)]
+    pub references: usize,
+    /// Seed of the trials (2: the selection trials).
+    #[arg(long, default_value_t = 2)]
+    pub seed: u64,
+    /// Seed of the family members (2: the selection people; 1 gives the held-out people).
+    #[arg(long, default_value_t = 2)]
+    pub member_seed: u64,
+    /// How many family members take turns.
+    #[arg(long, default_value_t = 20)]
+    pub members: usize,
+    /// Use orr-sim's single calibrated person instead of the family.
+    #[arg(long)]
+    pub calibrated: bool,
+    /// Also the baselines at their defaults.
+    #[arg(long)]
+    pub baselines: bool,
+}
+
+/// A field preset.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Base {
+    /// `RecognizerConfig::recommended()`, the default.
+    Recommended,
+    /// `RecognizerConfig::paper()`, Table I.
+    Paper,
 }
 
 /// Options of `switching`.

@@ -9,11 +9,12 @@ use anyhow::{Context, Result};
 use clap::Parser;
 use indicatif::{ProgressBar, ProgressStyle};
 use orr_eval::{
-    Population, curve_methods, curves, evaluate_on, evaluate_switching_on, plot, presets, report, sweep, sweep_tasks,
+    MethodSpec, Population, curve_methods, curves, evaluate_on, evaluate_switching_on, plot, presets, report, sweep,
+    sweep_tasks,
 };
 use orr_sim::PersonParams;
 
-use crate::cli::{Cli, Command, RunArgs, SwitchingArgs};
+use crate::cli::{Base, Cli, Command, RunArgs, SwitchingArgs, TryArgs};
 
 fn main() -> Result<()> {
     let cli = Cli::parse();
@@ -22,6 +23,7 @@ fn main() -> Result<()> {
         Command::Sweep(args) => run_sweep(&args),
         Command::Curves(args) => run_curves(&args),
         Command::Switching(args) => run_switching(&args),
+        Command::Try(args) => run_try(&args),
     }
 }
 
@@ -185,5 +187,60 @@ fn run_sweep(args: &RunArgs) -> Result<()> {
         plot_to(&args.out, "noise.png", |p| plot::noise_lines(&variants, p))?;
     }
     eprintln!("sweep in {secs:.1} s on {} threads; files in {}", rayon::current_num_threads(), args.out.display());
+    Ok(())
+}
+
+fn run_try(args: &TryArgs) -> Result<()> {
+    let base = match args.base {
+        Base::Recommended => orr_core::RecognizerConfig::recommended(),
+        Base::Paper => orr_core::RecognizerConfig::paper(),
+    };
+    let mut methods = Vec::with_capacity(args.variants.len());
+    for text in &args.variants {
+        let (label, settings) = presets::parse_variant(text).map_err(|e| anyhow::anyhow!("variant `{text}`: {e}"))?;
+        let config = base.with_settings(settings).with_context(|| format!("variant `{text}`"))?;
+        methods.push(MethodSpec::field(&label, config));
+    }
+    if args.baselines {
+        methods.extend(MethodSpec::baselines());
+    }
+    let (population, who) = if args.calibrated {
+        (Population::Person(PersonParams::default()), " --calibrated".to_owned())
+    } else {
+        (
+            Population::family(args.members, args.member_seed),
+            format!(" --member-seed {} --members {}", args.member_seed, args.members),
+        )
+    };
+    let start = Instant::now();
+    let bar = progress((4 * (args.trials + args.switch_trials)) as u64, "try");
+    let first = evaluate_on(&population, &methods, args.trials, args.seed, &bar)?;
+    let switching = (args.switch_trials > 0)
+        .then(|| evaluate_switching_on(&population, &methods, args.switch_trials, args.references, args.seed, &bar))
+        .transpose()?;
+    bar.finish_and_clear();
+    let base = match args.base {
+        Base::Recommended => "recommended",
+        Base::Paper => "paper",
+    };
+    let quoted: Vec<String> = args.variants.iter().map(|v| format!("'{v}'")).collect();
+    println!(
+        "<!-- cargo run --release -p orr-eval -- try --base {base} --trials {} --switch-trials {} --references {} \
+         --seed {}{who}{} {} -->\n\n{}",
+        args.trials,
+        args.switch_trials,
+        args.references,
+        args.seed,
+        if args.baselines { " --baselines" } else { "" },
+        quoted.join(" "),
+        report::variants_table(&first, switching.as_ref())
+    );
+    eprintln!(
+        "{} variants on {} trials in {:.1} s on {} threads",
+        methods.len(),
+        4 * (args.trials + args.switch_trials),
+        start.elapsed().as_secs_f64(),
+        rayon::current_num_threads()
+    );
     Ok(())
 }

@@ -61,3 +61,28 @@ pub fn compared_methods() -> Vec<MethodSpec> {
     m.extend(MethodSpec::baselines());
     m
 }
+
+/// A variant's label and its settings, `(key, value)` as [`RecognizerConfig::with_settings`] takes them.
+pub type TryVariant<'a> = (String, Vec<(&'a str, &'a str)>);
+
+/// A variant as `orr-eval try` takes it: `LABEL: KEY=VALUE ...` or `KEY=VALUE ...` (then the label is the settings,
+/// or `preset` for none). Values hold no spaces (`[1.0,1.25,0.4]`).
+///
+/// # Errors
+/// A word that is not `KEY=VALUE`, named.
+pub fn parse_variant(text: &str) -> Result<TryVariant<'_>, String> {
+    let (label, settings) = match text.split_once(':') {
+        Some((label, rest)) if !label.contains('=') => (Some(label.trim()), rest),
+        _ => (None, text),
+    };
+    let settings = settings
+        .split_whitespace()
+        .map(|word| word.split_once('=').ok_or_else(|| format!("`{word}` is not KEY=VALUE")))
+        .collect::<Result<Vec<_>, _>>()?;
+    let label = match label {
+        Some(label) if !label.is_empty() => label.to_owned(),
+        _ if settings.is_empty() => "preset".to_owned(),
+        _ => settings.iter().map(|(k, v)| format!("{k}={v}")).collect::<Vec<_>>().join(" "),
+    };
+    Ok((label, settings))
+}

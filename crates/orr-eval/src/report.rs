@@ -356,3 +356,43 @@ pub fn frontier_table(points: &[CurvePoint]) -> String {
     }
     s
 }
+
+/// `orr-eval try`'s table: per method, first recognised correct @ median time to recognition in each condition and
+/// their mean, then (with `switching`) the switches that end on the new object @ the median time to switch, and
+/// their mean; rates in percent, times in seconds.
+pub fn variants_table(first: &Evaluation, switching: Option<&Evaluation>) -> String {
+    let labels: Vec<String> = conditions().iter().map(condition_label).collect();
+    let mut s = String::from("| method |");
+    for l in &labels {
+        let _ = write!(s, " {l}: first correct |");
+    }
+    s.push_str(" mean |");
+    if switching.is_some() {
+        for l in &labels {
+            let _ = write!(s, " {l}: switches |");
+        }
+        s.push_str(" mean |");
+    }
+    let columns = 1 + (labels.len() + 1) * (1 + usize::from(switching.is_some()));
+    let _ = write!(s, "\n|{}\n", "---|".repeat(columns));
+    let cells = |eval: &Evaluation, m: usize, rate: fn(&crate::Cell) -> f64, out: &mut String| {
+        let mut sum = 0.0;
+        for c in 0..labels.len() {
+            let cell = eval.cell(m, c);
+            let p = cell.map_or(0.0, rate);
+            let t = cell.and_then(|x| x.ttr_median).map_or_else(|| "-".to_owned(), |e| format!("{:.2}", e.value));
+            sum += p;
+            let _ = write!(out, " {:.1} @ {t} |", 100.0 * p);
+        }
+        let _ = write!(out, " {:.1} |", 100.0 * sum / labels.len() as f64);
+    };
+    for (m, name) in first.methods.iter().enumerate() {
+        let _ = write!(s, "| {name} |");
+        cells(first, m, |c| c.first_correct.p, &mut s);
+        if let Some(sw) = switching {
+            cells(sw, m, |c| c.success.p, &mut s);
+        }
+        s.push('\n');
+    }
+    s
+}

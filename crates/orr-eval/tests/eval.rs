@@ -350,3 +350,50 @@ fn command_smoke_switching_writes_its_table_and_csv() {
     // `trials` is the third of 21 columns (counted from the end: a method name may hold a quoted comma).
     assert!(csv.lines().skip(1).all(|l| l.rsplit(',').nth(18) == Some("4")), "2 trials x 2 switches:\n{csv}");
 }
+
+#[test]
+fn variants_parse_with_or_without_a_label() {
+    use orr_eval::presets::parse_variant;
+    assert_eq!(
+        parse_variant("fast: field.h=-0.42 field.tau_secs=0.27").unwrap(),
+        ("fast".to_owned(), vec![("field.h", "-0.42"), ("field.tau_secs", "0.27")])
+    );
+    assert_eq!(parse_variant("field.h=-0.42").unwrap(), ("field.h=-0.42".to_owned(), vec![("field.h", "-0.42")]));
+    assert_eq!(parse_variant("").unwrap(), ("preset".to_owned(), vec![]));
+    assert_eq!(parse_variant("base:").unwrap(), ("base".to_owned(), vec![]));
+    assert_eq!(parse_variant("cues_per_tick=\"latest\"").unwrap().1, vec![("cues_per_tick", "\"latest\"")]);
+    assert!(parse_variant("fast: field.h").unwrap_err().contains("`field.h` is not KEY=VALUE"));
+}
+
+#[test]
+fn command_smoke_try_compares_variants_of_the_preset_and_names_a_bad_key() {
+    let try_ = |variants: &[&str]| {
+        std::process::Command::new(env!("CARGO_BIN_EXE_orr-eval"))
+            .args(["try", "--trials", "2", "--switch-trials", "1", "--members", "2"])
+            .args(variants)
+            .output()
+            .unwrap()
+    };
+    let out = try_(&["", "fast: field.h=-0.42", "paperlike: field.c_mem=0.2 field.mem_gate_stimulus=0"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let md = String::from_utf8_lossy(&out.stdout);
+    assert!(md.starts_with("<!-- cargo run --release -p orr-eval -- try --base recommended --trials 2"), "{md}");
+    let rows: Vec<&str> = md.lines().filter(|l| l.starts_with("| ")).collect();
+    assert_eq!(rows.len(), 4, "a header and one row per variant: {md}");
+    for (row, name) in rows[1..].iter().zip(["preset", "fast", "paperlike"]) {
+        assert!(row.starts_with(&format!("| {name} |")), "{row}");
+        assert_eq!(row.matches(" | ").count() + 1, 11, "name, 4 conditions and their mean, twice: {row}");
+    }
+    assert_eq!(
+        try_(&["", "fast: field.h=-0.42", "paperlike: field.c_mem=0.2 field.mem_gate_stimulus=0"]).stdout,
+        out.stdout,
+        "seeded"
+    );
+    let out = try_(&["field.bogus=1"]);
+    assert!(!out.status.success());
+    assert!(
+        String::from_utf8_lossy(&out.stderr).contains("recognizer.field.bogus"),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}

@@ -57,3 +57,39 @@ fn bad_configs_name_the_key_and_the_reason() {
     let err = RecognizerConfig::from_toml_str(two_gazes).unwrap_err();
     assert_eq!(err.to_string(), "recognizer.modalities[1].name must be non-empty and unique, got \"gaze\"");
 }
+
+#[test]
+fn settings_change_dotted_keys_and_are_validated_like_a_file() {
+    use orr_core::CuesPerTick;
+    let base = RecognizerConfig::recommended();
+    let c = base
+        .with_settings([
+            ("field.h", "-0.42"),
+            ("cues_per_tick", "\"latest\""),
+            ("modalities[1].weight", "2"),
+            ("rest_target_m", "[1.0,1.5,0.4]"),
+        ])
+        .unwrap();
+    assert_eq!(c.field.h, -0.42);
+    assert_eq!(c.cues_per_tick, CuesPerTick::Latest);
+    assert_eq!(c.modalities[1].weight, 2.0, "an integer sets a number key");
+    assert_eq!(c.rest_target_m, [1.0, 1.5, 0.4]);
+    let mut expected = base.clone();
+    (expected.field.h, expected.cues_per_tick, expected.modalities[1].weight) = (-0.42, CuesPerTick::Latest, 2.0);
+    expected.rest_target_m = [1.0, 1.5, 0.4];
+    assert_eq!(c, expected, "nothing else changes");
+    assert_eq!(base.with_settings([]).unwrap(), base);
+
+    let err = base.with_settings([("field.bogus", "1")]).unwrap_err();
+    assert!(matches!(&err, ConfigError::Invalid { key, .. } if key == "recognizer.field.bogus"), "{err:?}");
+    let err = base.with_settings([("modalities[7].weight", "1")]).unwrap_err();
+    assert!(matches!(&err, ConfigError::Invalid { key, .. } if key == "recognizer.modalities[7].weight"), "{err:?}");
+    let err = base.with_settings([("field", "1")]).unwrap_err();
+    assert!(matches!(&err, ConfigError::Parse(m) if m.contains("field")), "a table is not a leaf: {err:?}");
+    let err = base.with_settings([("field.h", "minus one")]).unwrap_err();
+    assert!(matches!(&err, ConfigError::Parse(m) if m.contains("field.h = minus one")), "{err:?}");
+    let err = base.with_settings([("cues_per_tick", "\"some\"")]).unwrap_err();
+    assert!(matches!(&err, ConfigError::Parse(m) if m.contains("some")), "{err:?}");
+    let err = base.with_settings([("field.tau_secs", "-1")]).unwrap_err();
+    assert_eq!(err.to_string(), "recognizer.field.tau_secs: tau_secs must be finite and > 0 s, got -1");
+}
