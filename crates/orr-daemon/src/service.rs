@@ -42,6 +42,7 @@ pub const DEAD_NODE_CLEANUP_PERIOD: Duration = Duration::from_secs(2);
 /// Removes the resources that dead iceoryx2 nodes (crashed earlier runs, killed peers) left behind; returns how
 /// many dead nodes were cleaned up.
 pub fn cleanup_dead_nodes() -> u32 {
+    let started = Instant::now();
     let (mut cleaned, mut failed, mut other) = (0u32, 0u32, 0u32);
     let listed = Node::<ipc::Service>::list(iceoryx2::config::Config::global_config(), |state| {
         match state {
@@ -65,9 +66,40 @@ pub fn cleanup_dead_nodes() -> u32 {
         tracing::warn!("could not list iceoryx2 nodes to clean up dead ones: {e:?}");
     }
     if cleaned > 0 || failed > 0 {
-        tracing::info!(cleaned, failed, "removed stale iceoryx2 resources of dead nodes");
+        let secs = started.elapsed().as_secs_f64();
+        tracing::info!(cleaned, failed, secs, "removed stale iceoryx2 resources of dead nodes");
     }
     cleaned
+}
+
+/// [`cleanup_dead_nodes`] every [`DEAD_NODE_CLEANUP_PERIOD`] on a thread of its own, until dropped. Off the tick
+/// thread: the cleanup's time depends on what other processes left behind, and the ticks must not wait for it (in
+/// one CI run the churn test's daemon stalled for about a second that ended with a cleanup, while the chaos test
+/// killed its peers, and lost cues to its full subscriber queue).
+struct DeadNodeCleaner {
+    stop: Option<std::sync::mpsc::Sender<()>>,
+    thread: Option<std::thread::JoinHandle<()>>,
+}
+
+impl DeadNodeCleaner {
+    fn start() -> std::io::Result<Self> {
+        let (stop, stopped) = std::sync::mpsc::channel::<()>();
+        let thread = std::thread::Builder::new().name("orr-dead-nodes".into()).spawn(move || {
+            while let Err(std::sync::mpsc::RecvTimeoutError::Timeout) = stopped.recv_timeout(DEAD_NODE_CLEANUP_PERIOD) {
+                cleanup_dead_nodes();
+            }
+        })?;
+        Ok(Self { stop: Some(stop), thread: Some(thread) })
+    }
+}
+
+impl Drop for DeadNodeCleaner {
+    fn drop(&mut self) {
+        drop(self.stop.take());
+        if let Some(thread) = self.thread.take() {
+            let _ = thread.join();
+        }
+    }
 }
 
 /// What `run` adds to the config: the live server and what SIGHUP re-reads.
@@ -83,7 +115,8 @@ pub struct RunOptions {
 /// Foxglove if asked, and re-reading the config file on SIGHUP.
 ///
 /// The parts: `Ports` (the iceoryx2 services and ports), a `Ticker` (when the recogniser runs, in either
-/// tick mode), a `Schedule` of the periodic jobs (field, status, flush, cleanup, summary), `Tuning` (the
+/// tick mode), a `Schedule` of the periodic jobs (field, status, flush, summary; the dead-node cleanup runs on a
+/// thread of its own), `Tuning` (the
 /// live server and the config changes), and the `Service`, whose `Service::turn` is everything one
 /// wake-up of the WaitSet does.
 ///
@@ -97,6 +130,7 @@ pub fn run(config: &Config, options: &RunOptions) -> anyhow::Result<()> {
     crate::shm::install_sigbus_guard().context("installing the SIGBUS handler")?;
     crate::shm::check_room(std::path::Path::new(crate::shm::SHM_DIR), pipeline.recognizer().grid().cells())?;
     cleanup_dead_nodes();
+    let _cleaner = DeadNodeCleaner::start().context("starting the dead-node cleanup thread")?;
     let node = NodeBuilder::new()
         .name(&NodeName::new("orr-daemon").context("node name")?)
         .create::<ipc::Service>()
@@ -360,12 +394,12 @@ impl Periodic {
 }
 
 /// The periodic jobs: the field after ticks, and by the monotonic clock the status (at once, then every
-/// `1 / status_rate_hz`), the recording's flush and rotation, the dead-node cleanup and the summary line.
+/// `1 / status_rate_hz`), the recording's flush and rotation and the summary line (the dead-node cleanup has a
+/// thread of its own, `DeadNodeCleaner`).
 struct Schedule {
     field: FieldSchedule,
     status: Periodic,
     flush: Periodic,
-    cleanup: Periodic,
     summary: Periodic,
 }
 
@@ -377,7 +411,6 @@ impl Schedule {
             field: FieldSchedule::new(config),
             status: Periodic::new(Duration::from_secs_f64(1.0 / d.status_rate_hz), started),
             flush: after(Duration::from_secs_f64(d.record_flush_secs)),
-            cleanup: after(DEAD_NODE_CLEANUP_PERIOD),
             summary: after(Duration::from_secs_f64(d.summary_secs)),
         }
     }
@@ -690,9 +723,6 @@ impl<'p> Service<'p> {
         }
         if self.schedule.flush.due(now) {
             record(&mut self.recorder, Recorder::flush_and_rotate);
-        }
-        if self.schedule.cleanup.due(now) {
-            cleanup_dead_nodes();
         }
         if self.schedule.summary.due(now) {
             let s = self.pipeline.status();
