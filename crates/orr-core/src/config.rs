@@ -357,18 +357,19 @@ impl RecognizerConfig {
             toml::from_str(&toml::to_string(self).map_err(|e| ConfigError::Parse(e.to_string()))?)
                 .map_err(|e| ConfigError::Parse(e.to_string()))?;
         for (key, value) in settings {
-            let parsed: toml::Table = toml::from_str(&format!("v = {value}"))
-                .map_err(|e| ConfigError::Parse(format!("{key} = {value}: not a TOML value ({e})")))?;
+            let not_a_value = |e: String| ConfigError::Parse(format!("{key} = {value}: not a TOML value ({e})"));
+            let parsed: toml::Table =
+                toml::from_str(&format!("v = {value}")).map_err(|e| not_a_value(e.to_string()))?;
+            let Some(given) = parsed.get("v") else { return Err(not_a_value("nothing given".into())) };
             let Some(slot) = toml_leaf_mut(&mut table, key) else {
                 return Err(ConfigError::Invalid {
                     key: format!("recognizer.{key}"),
                     reason: "is not a key of the [recognizer] table (e.g. field.h, modalities[0].variance_m2)".into(),
                 });
             };
-            *slot = match (&*slot, parsed.get("v")) {
-                (toml::Value::Float(_), Some(toml::Value::Integer(i))) => toml::Value::Float(*i as f64),
-                (_, Some(v)) => v.clone(),
-                (_, None) => unreachable!("`v = ...` parsed into a table without `v`"),
+            *slot = match (&*slot, given) {
+                (toml::Value::Float(_), toml::Value::Integer(i)) => toml::Value::Float(*i as f64),
+                (_, v) => v.clone(),
             };
         }
         let config = Self::deserialize(table).map_err(|e| ConfigError::Parse(format!("in [recognizer]: {e}")))?;

@@ -29,11 +29,15 @@ fn main() -> Result<()> {
 
 /// The population of `run` and `curves`, and its part of the command line that reproduces it.
 fn population(args: &RunArgs) -> (Population, String) {
-    if args.calibrated {
+    population_of(args.calibrated, args.members, args.member_seed.unwrap_or(1))
+}
+
+/// The calibrated person, or `members` family members drawn with `member_seed`, and the options that say so.
+fn population_of(calibrated: bool, members: usize, member_seed: u64) -> (Population, String) {
+    if calibrated {
         return (Population::Person(PersonParams::default()), " --calibrated".into());
     }
-    let member_seed = args.member_seed.unwrap_or(1);
-    (Population::family(args.members, member_seed), format!(" --member-seed {member_seed} --members {}", args.members))
+    (Population::family(members, member_seed), format!(" --member-seed {member_seed} --members {members}"))
 }
 
 fn progress(total: u64, what: &str) -> ProgressBar {
@@ -191,9 +195,9 @@ fn run_sweep(args: &RunArgs) -> Result<()> {
 }
 
 fn run_try(args: &TryArgs) -> Result<()> {
-    let base = match args.base {
-        Base::Recommended => orr_core::RecognizerConfig::recommended(),
-        Base::Paper => orr_core::RecognizerConfig::paper(),
+    let (base, base_name) = match args.base {
+        Base::Recommended => (orr_core::RecognizerConfig::recommended(), "recommended"),
+        Base::Paper => (orr_core::RecognizerConfig::paper(), "paper"),
     };
     let mut methods = Vec::with_capacity(args.variants.len());
     for text in &args.variants {
@@ -204,14 +208,7 @@ fn run_try(args: &TryArgs) -> Result<()> {
     if args.baselines {
         methods.extend(MethodSpec::baselines());
     }
-    let (population, who) = if args.calibrated {
-        (Population::Person(PersonParams::default()), " --calibrated".to_owned())
-    } else {
-        (
-            Population::family(args.members, args.member_seed),
-            format!(" --member-seed {} --members {}", args.member_seed, args.members),
-        )
-    };
+    let (population, who) = population_of(args.calibrated, args.members, args.member_seed);
     let start = Instant::now();
     let bar = progress((4 * (args.trials + args.switch_trials)) as u64, "try");
     let first = evaluate_on(&population, &methods, args.trials, args.seed, &bar)?;
@@ -219,13 +216,9 @@ fn run_try(args: &TryArgs) -> Result<()> {
         .then(|| evaluate_switching_on(&population, &methods, args.switch_trials, args.references, args.seed, &bar))
         .transpose()?;
     bar.finish_and_clear();
-    let base = match args.base {
-        Base::Recommended => "recommended",
-        Base::Paper => "paper",
-    };
     let quoted: Vec<String> = args.variants.iter().map(|v| format!("'{v}'")).collect();
     println!(
-        "<!-- cargo run --release -p orr-eval -- try --base {base} --trials {} --switch-trials {} --references {} \
+        "<!-- cargo run --release -p orr-eval -- try --base {base_name} --trials {} --switch-trials {} --references {} \
          --seed {}{who}{} {} -->\n\n{}",
         args.trials,
         args.switch_trials,
