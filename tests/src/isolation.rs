@@ -109,7 +109,8 @@ pub struct Namespace {
 
 impl Namespace {
     /// Starts the holder: `/dev/shm` a tmpfs of `shm_size` (`mount -o size=...`: `64k`, `16m`), `/tmp/iceoryx2` a
-    /// fresh tmpfs (mode 0750, as iceoryx2 makes it for root), then `setup` (shell commands, run as root inside, e.g. creating `/tmp/iceoryx2`).
+    /// fresh tmpfs (mode 0750, as iceoryx2 makes it for root), then `setup` (shell commands, run as root inside,
+    /// e.g. handing `/tmp/iceoryx2` to a test user).
     ///
     /// # Panics
     /// When the namespace cannot be made.

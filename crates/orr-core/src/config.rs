@@ -325,12 +325,20 @@ impl RecognizerConfig {
     /// [`ConfigError::Parse`] naming the unknown key or wrong type, [`ConfigError::Invalid`] naming the key and rule.
     pub fn from_toml_str(text: &str) -> Result<Self, ConfigError> {
         let mut doc: toml::Table = toml::from_str(text).map_err(|e| ConfigError::Parse(e.to_string()))?;
-        let config = match doc.remove("recognizer") {
-            None => Self::default(),
-            Some(value) => Self::deserialize(value).map_err(|e| ConfigError::Parse(format!("in [recognizer]: {e}")))?,
-        };
-        config.validate()?;
-        Ok(config)
+        match doc.remove("recognizer") {
+            None => Self::default().validated(),
+            Some(value) => Self::from_recognizer_table(value),
+        }
+    }
+
+    /// A `[recognizer]` table's config, validated.
+    fn from_recognizer_table(table: toml::Value) -> Result<Self, ConfigError> {
+        Self::deserialize(table).map_err(|e| ConfigError::Parse(format!("in [recognizer]: {e}")))?.validated()
+    }
+
+    fn validated(self) -> Result<Self, ConfigError> {
+        self.validate()?;
+        Ok(self)
     }
 
     /// This config with `settings` applied and validated: each a dotted key of the `[recognizer]` table as
@@ -353,9 +361,7 @@ impl RecognizerConfig {
         &self,
         settings: impl IntoIterator<Item = (&'a str, &'a str)>,
     ) -> Result<Self, ConfigError> {
-        let mut table: toml::Table =
-            toml::from_str(&toml::to_string(self).map_err(|e| ConfigError::Parse(e.to_string()))?)
-                .map_err(|e| ConfigError::Parse(e.to_string()))?;
+        let mut table = toml::Table::try_from(self).map_err(|e| ConfigError::Parse(e.to_string()))?;
         for (key, value) in settings {
             let not_a_value = |e: String| ConfigError::Parse(format!("{key} = {value}: not a TOML value ({e})"));
             let parsed: toml::Table =
@@ -372,9 +378,7 @@ impl RecognizerConfig {
                 (_, v) => v.clone(),
             };
         }
-        let config = Self::deserialize(table).map_err(|e| ConfigError::Parse(format!("in [recognizer]: {e}")))?;
-        config.validate()?;
-        Ok(config)
+        Self::from_recognizer_table(toml::Value::Table(table))
     }
 
     /// The config as a TOML document with a `[recognizer]` table.
