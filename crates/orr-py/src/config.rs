@@ -1,7 +1,9 @@
 //! `orr.RecognizerConfig`: the recogniser's configuration (the recommended or the paper preset, or TOML).
 
-use orr_core::RecognizerConfig;
+use orr_core::{CuesPerTick, RecognizerConfig};
+use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
+use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyMapping, PyString, PyTuple};
 
 use crate::errors::config_err;
 use crate::params::PyFieldParams;
@@ -49,6 +51,33 @@ impl PyRecognizerConfig {
     /// The config as a TOML document with a `[recognizer]` table.
     fn to_toml(&self) -> String {
         self.0.to_toml_string()
+    }
+
+    /// A copy with `settings` changed and validated: each key a dotted key of the `[recognizer]` table as
+    /// `orr-daemon` names its parameters (`"field.h"`, `"modalities[0].variance_m2"`, `"cues_per_tick"`), each
+    /// value a bool, int, float, str, or a list or dict of those (`[1.0, 1.25, 0.4]`, `{"cells": 1.0}`); an int
+    /// sets a float key. Raises `ConfigError` naming a key that is not in the table, a value of the wrong type,
+    /// or the rule a value breaks, and `TypeError` for a value that has no TOML form.
+    fn with_settings(&self, settings: &Bound<'_, PyMapping>) -> PyResult<Self> {
+        let mut pairs = Vec::new();
+        for item in settings.items()?.iter() {
+            let (key, value): (String, Bound<'_, PyAny>) = item.extract()?;
+            let text = toml_text(&value).map_err(|what| {
+                PyTypeError::new_err(format!("{key}: {what} has no TOML form (bool, int, float, str, list or dict)"))
+            })?;
+            pairs.push((key, text));
+        }
+        self.0.with_settings(pairs.iter().map(|(k, v)| (k.as_str(), v.as_str()))).map(Self).map_err(config_err)
+    }
+
+    /// Which cues of a modality drive the field at a tick: `"latest"` (the paper) or `"all"` (every cue since the
+    /// previous tick, the recommended preset).
+    #[getter]
+    fn cues_per_tick(&self) -> &'static str {
+        match self.0.cues_per_tick {
+            CuesPerTick::Latest => "latest",
+            CuesPerTick::All => "all",
+        }
     }
 
     /// Tick length, seconds.
@@ -119,4 +148,36 @@ impl PyRecognizerConfig {
             c.max_persons
         )
     }
+}
+
+/// `value` as TOML value text, or what it is when it has no TOML form ("a value of type NoneType").
+fn toml_text(value: &Bound<'_, PyAny>) -> Result<String, String> {
+    if value.is_instance_of::<PyBool>() {
+        return Ok(value.extract::<bool>().map_err(|_| "a bool")?.to_string());
+    }
+    if value.is_instance_of::<PyInt>() {
+        return value.extract::<i64>().map(|i| i.to_string()).map_err(|_| "an int beyond 64 bits".to_string());
+    }
+    if value.is_instance_of::<PyFloat>() {
+        let f: f64 = value.extract().map_err(|_| "a float")?;
+        return Ok(toml::Value::Float(f).to_string());
+    }
+    if value.is_instance_of::<PyString>() {
+        let s: String = value.extract().map_err(|_| "a str")?;
+        return Ok(toml::Value::String(s).to_string());
+    }
+    if value.is_instance_of::<PyList>() || value.is_instance_of::<PyTuple>() {
+        let items: Vec<Bound<'_, PyAny>> = value.extract().map_err(|_| "a sequence")?;
+        let texts = items.iter().map(toml_text).collect::<Result<Vec<_>, _>>()?;
+        return Ok(format!("[{}]", texts.join(", ")));
+    }
+    if let Ok(dict) = value.cast::<PyDict>() {
+        let mut texts = Vec::new();
+        for (k, v) in dict.iter() {
+            let k: String = k.extract().map_err(|_| "a dict key that is not a str")?;
+            texts.push(format!("{} = {}", toml::Value::String(k), toml_text(&v)?));
+        }
+        return Ok(format!("{{ {} }}", texts.join(", ")));
+    }
+    Err(format!("a value of type {}", value.get_type().name().map_or_else(|_| "?".to_string(), |n| n.to_string())))
 }

@@ -77,3 +77,58 @@ def test_the_shipped_paper_config_is_the_paper_preset() -> None:
         pytest.skip(f"{path} is not in this checkout")
     assert orr.RecognizerConfig.from_toml(path) == orr.RecognizerConfig.paper()
     assert orr.Recognizer.from_toml(path).config == orr.RecognizerConfig.paper()
+
+
+def test_with_settings_changes_the_named_keys_and_nothing_else() -> None:
+    base = orr.RecognizerConfig()
+    c = base.with_settings(
+        {
+            "field.h": -0.42,
+            "field.tau_secs": 1,  # an int sets a float key
+            "cues_per_tick": "latest",
+            "modalities[0].variance_m2": 0.03,
+            "rest_target_m": [1.0, 1.2, 0.5],
+            "kernel.sigma": {"cells": 1.0},
+        }
+    )
+    assert (c.field_params.h, c.field_params.tau) == (-0.42, 1.0)
+    assert (base.cues_per_tick, c.cues_per_tick) == ("all", "latest")
+    assert orr.RecognizerConfig.paper().cues_per_tick == "latest"
+    # The same as the shipped file with those keys edited.
+    path = Path(__file__).resolve().parents[3] / "configs" / "recommended.toml"
+    text = path.read_text()
+    for old, new in [
+        ("h = -0.45 ", "h = -0.42 "),
+        ("tau_secs = 0.3 ", "tau_secs = 1.0 "),
+        ('cues_per_tick = "all"', 'cues_per_tick = "latest"'),
+        ("variance_m2 = 0.06            # CHANGED (Table I 0.03", "variance_m2 = 0.03            # (Table I 0.03"),
+        ("rest_target_m = [1.0, 1.25, 0.4]", "rest_target_m = [1.0, 1.2, 0.5]"),
+        ("sigma = { cells = 0.7 }", "sigma = { cells = 1.0 }"),
+    ]:
+        assert text.count(old) == 1, old
+        text = text.replace(old, new)
+    assert orr.RecognizerConfig.from_toml_str(text) == c
+    # Everything not named is the base's: setting the keys back gives the base again.
+    assert c.with_settings(
+        {
+            "field.h": -0.45,
+            "field.tau_secs": 0.3,
+            "cues_per_tick": "all",
+            "modalities[0].variance_m2": 0.06,
+            "rest_target_m": [1.0, 1.25, 0.4],
+            "kernel.sigma": {"cells": 0.7},
+        }
+    ) == base
+    assert base.with_settings({}) == base
+
+
+def test_with_settings_names_a_bad_key_a_bad_type_and_a_broken_rule() -> None:
+    c = orr.RecognizerConfig()
+    with pytest.raises(orr.ConfigError, match=r"recognizer\.field\.bogus is not a key"):
+        c.with_settings({"field.bogus": 1.0})
+    with pytest.raises(orr.ConfigError, match="h"):
+        c.with_settings({"field.h": "low"})
+    with pytest.raises(orr.ConfigError, match=r"^recognizer\.dt_secs must be finite and > 0 s, got -1$"):
+        c.with_settings({"dt_secs": -1.0})
+    with pytest.raises(TypeError, match=r"field\.h: a value of type NoneType has no TOML form"):
+        c.with_settings({"field.h": None})  # type: ignore[dict-item]

@@ -1,7 +1,7 @@
 """Type stubs of the native module ``orr._orr`` (hand-written; checked by ``python -m mypy.stubtest orr._orr``)."""
 
 from os import PathLike
-from typing import List, Optional, Sequence, Tuple, Union, final
+from typing import List, Literal, Mapping, Optional, Sequence, Tuple, Union, final
 
 import numpy as np
 import numpy.typing as npt
@@ -9,6 +9,7 @@ import numpy.typing as npt
 __version__: str
 
 _F32Array = np.ndarray[Tuple[int, int], np.dtype[np.float32]]
+_TomlValue = Union[bool, int, float, str, Sequence["_TomlValue"], Mapping[str, "_TomlValue"]]
 
 class OrrError(ValueError):
     """Base of every error orr raises for a bad value."""
@@ -215,6 +216,12 @@ class RecognizerConfig:
     @staticmethod
     def from_toml_str(text: str) -> RecognizerConfig: ...
     def to_toml(self) -> str: ...
+    def with_settings(self, settings: Mapping[str, _TomlValue]) -> RecognizerConfig:
+        """A copy with ``settings`` changed and validated, keyed as ``orr-daemon`` names its parameters:
+        ``cfg.with_settings({"field.h": -0.42, "cues_per_tick": "latest", "modalities[0].variance_m2": 0.03})``."""
+        ...
+    @property
+    def cues_per_tick(self) -> Literal["latest", "all"]: ...
     @property
     def dt(self) -> float: ...
     @property
