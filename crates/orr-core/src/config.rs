@@ -331,9 +331,20 @@ impl RecognizerConfig {
         }
     }
 
-    /// A `[recognizer]` table's config, validated.
+    /// A `[recognizer]` table's config, validated: laid over the default (recommended) preset's table, so every
+    /// key it leaves out, at any depth, is the default's (`[recognizer.field]` with `h` alone keeps the default's
+    /// `c_mem`, not the paper's).
     fn from_recognizer_table(table: toml::Value) -> Result<Self, ConfigError> {
-        Self::deserialize(table).map_err(|e| ConfigError::Parse(format!("in [recognizer]: {e}")))?.validated()
+        let parse = |e: toml::de::Error| ConfigError::Parse(format!("in [recognizer]: {e}"));
+        let table = match table {
+            toml::Value::Table(given) => {
+                let mut base = toml::Table::try_from(Self::default()).map_err(|e| ConfigError::Parse(e.to_string()))?;
+                overlay(&mut base, given);
+                toml::Value::Table(base)
+            }
+            other => other,
+        };
+        Self::deserialize(table).map_err(parse)?.validated()
     }
 
     fn validated(self) -> Result<Self, ConfigError> {
@@ -551,6 +562,20 @@ impl RecognizerConfig {
             }
         }
         Ok(())
+    }
+}
+
+/// Lays `given` over `base`: tables merge key by key, at any depth; any other value, an array included (a
+/// `[[recognizer.modalities]]` list), replaces the base's. A `kernel` table is replaced whole, since its `kind`
+/// decides which keys it has.
+fn overlay(base: &mut toml::Table, given: toml::Table) {
+    for (key, value) in given {
+        match (base.get_mut(&key), value) {
+            (Some(toml::Value::Table(b)), toml::Value::Table(g)) if key != "kernel" => overlay(b, g),
+            (_, value) => {
+                base.insert(key, value);
+            }
+        }
     }
 }
 

@@ -36,8 +36,11 @@ impl Failure {
 pub fn dispatch(command: Command) -> Result<(), Failure> {
     match command {
         Command::Run(args) => run(&args),
-        Command::Demo(DemoArgs { secs_per_object, seed }) => {
-            Ok(crate::demo::run(&crate::demo::DemoOptions { secs_per_object, seed })?)
+        Command::Demo(DemoArgs { secs_per_object, seed, config }) => {
+            if let Some(path) = &config {
+                Config::from_file(path)?;
+            }
+            Ok(crate::demo::run(&crate::demo::DemoOptions { secs_per_object, seed, config })?)
         }
         Command::Replay(args) => {
             if crate::replay::command(&args.files)? {

@@ -23,11 +23,13 @@ pub struct DemoOptions {
     pub secs_per_object: f64,
     /// The simulated person's seed.
     pub seed: u64,
+    /// The service's config file (`None`: the recommended preset).
+    pub config: Option<std::path::PathBuf>,
 }
 
 impl Default for DemoOptions {
     fn default() -> Self {
-        Self { secs_per_object: 5.0, seed: 7 }
+        Self { secs_per_object: 5.0, seed: 7, config: None }
     }
 }
 
@@ -82,6 +84,9 @@ pub fn run(options: &DemoOptions) -> anyhow::Result<()> {
     let exe = std::env::current_exe().context("locating the orr-daemon executable")?;
     let mut command = Command::new(exe);
     command.args(["run", "--service-prefix", &prefix]);
+    if let Some(path) = &options.config {
+        command.arg("--config").arg(path);
+    }
     if std::env::var_os("RUST_LOG").is_none() {
         // The simulated person also looks at the robot: its rays that miss the table are rejected by design.
         command.env("RUST_LOG", "error");
@@ -97,7 +102,8 @@ pub fn run(options: &DemoOptions) -> anyhow::Result<()> {
     let referent_sub = referents.subscriber_builder().create()?;
     let status_sub = status.subscriber_builder().create()?;
 
-    println!("orr-daemon demo: service on prefix `{prefix}`, waiting for it to start ...");
+    let preset = options.config.as_ref().map_or("the recommended preset".to_string(), |p| p.display().to_string());
+    println!("orr-daemon demo: service on prefix `{prefix}` with {preset}, waiting for it to start ...");
     let ready_by = Instant::now() + Duration::from_secs(30);
     let mut last_status: Option<Status> = None;
     while last_status.is_none() {

@@ -132,3 +132,14 @@ def test_with_settings_names_a_bad_key_a_bad_type_and_a_broken_rule() -> None:
         c.with_settings({"dt_secs": -1.0})
     with pytest.raises(TypeError, match=r"field\.h: a value of type NoneType has no TOML form"):
         c.with_settings({"field.h": None})  # type: ignore[dict-item]
+
+
+def test_the_fast_preset_file_names_only_what_it_changes() -> None:
+    path = Path(__file__).resolve().parents[3] / "configs" / "fast.toml"
+    fast = orr.RecognizerConfig.from_toml(path)
+    keys = {"field.tau_secs": 0.25, "field.h": -0.42, "attention.semi_saturation": 0.03}
+    assert fast == orr.RecognizerConfig().with_settings(keys)
+    # A nested table given in part keeps the default's other keys (not the paper's).
+    partial = orr.RecognizerConfig.from_toml_str("[recognizer.field]\nh = -0.42\n")
+    assert partial == orr.RecognizerConfig().with_settings({"field.h": -0.42})
+    assert partial.field_params.c_mem == orr.RecognizerConfig().field_params.c_mem != orr.RecognizerConfig.paper().field_params.c_mem

@@ -66,3 +66,25 @@ fn msgs_layout_is_the_contract() {
     assert!(out.status.success());
     assert_eq!(String::from_utf8_lossy(&out.stdout), orr_msgs::layout_json());
 }
+
+#[test]
+fn demo_runs_the_service_with_the_given_config_and_refuses_a_bad_one_before_starting() {
+    let dir = tmp_dir();
+    std::fs::create_dir_all(&dir).expect("tmp dir");
+    let bad = dir.join(format!("demo-bad-{}.toml", std::process::id()));
+    std::fs::write(&bad, "[recognizer.field]\ntau_secs = 0.0\n").expect("write");
+    let out = run_cli(&["demo", "--config", bad.to_str().expect("utf-8")]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("recognizer.field.tau_secs"), "{stderr}");
+    assert!(out.stdout.is_empty(), "nothing started: {}", String::from_utf8_lossy(&out.stdout));
+
+    // The fast preset through the real daemon in real time: every reference is followed.
+    let fast = workspace_root().join("configs/fast.toml");
+    let out = run_cli(&["demo", "--config", fast.to_str().expect("utf-8")]);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{stdout}\n{}", String::from_utf8_lossy(&out.stderr));
+    assert!(stdout.contains(&format!("with {}", fast.display())), "{stdout}");
+    assert!(stdout.contains("4 of 4 references recognized correctly"), "{stdout}");
+    assert!(stdout.contains("daemon stopped cleanly"), "{stdout}");
+}

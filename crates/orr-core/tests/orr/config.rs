@@ -93,3 +93,37 @@ fn settings_change_dotted_keys_and_are_validated_like_a_file() {
     let err = base.with_settings([("field.tau_secs", "-1")]).unwrap_err();
     assert_eq!(err.to_string(), "recognizer.field.tau_secs: tau_secs must be finite and > 0 s, got -1");
 }
+
+#[test]
+fn a_key_left_out_at_any_depth_is_the_default_presets() {
+    let d = RecognizerConfig::default();
+    // One key of a nested table: the table's other keys are the default's, not the paper's.
+    let c = RecognizerConfig::from_toml_str("[recognizer.field]\nh = -0.42\n").unwrap();
+    assert_eq!(c, d.with_settings([("field.h", "-0.42")]).unwrap());
+    assert_eq!((c.field.c_mem, c.field.mem_gate_stimulus, c.field.tau_secs), (-6.0, 1.0, 0.3));
+    let c = RecognizerConfig::from_toml_str("[recognizer.attention]\nsemi_saturation = 0.03\n").unwrap();
+    assert_eq!(c.attention.normalization, orr_core::Normalization::Divisive);
+    // A list of modalities replaces the default's list; a kernel table replaces the default's kernel.
+    let one = "[[recognizer.modalities]]\nname = \"gaze\"\nvariance_m2 = 0.04\n";
+    let c = RecognizerConfig::from_toml_str(one).unwrap();
+    assert_eq!(c.modalities.len(), 1);
+    assert_eq!(c.modalities[0].variance_m2, 0.04);
+    let k = RecognizerConfig::from_toml_str(
+        "[recognizer.kernel]\nkind = \"gaussian\"\nc = 1.0\nsigma = { metres = 0.04 }\n",
+    );
+    assert!(k.is_ok(), "{k:?}");
+    assert_ne!(k.unwrap().kernel, d.kernel);
+    // Unknown keys are still errors, named.
+    let err = RecognizerConfig::from_toml_str("[recognizer.field]\nh = -0.42\nbogus = 1\n").unwrap_err().to_string();
+    assert!(err.contains("bogus"), "{err}");
+}
+
+#[test]
+fn the_shipped_fast_preset_is_the_default_with_three_keys_changed() {
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../configs/fast.toml")).unwrap();
+    let fast = RecognizerConfig::from_toml_str(&text).unwrap();
+    let expected = RecognizerConfig::default()
+        .with_settings([("field.tau_secs", "0.25"), ("field.h", "-0.42"), ("attention.semi_saturation", "0.03")])
+        .unwrap();
+    assert_eq!(fast, expected);
+}

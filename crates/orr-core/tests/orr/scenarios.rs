@@ -25,9 +25,15 @@ fn recognizer_with(config: RecognizerConfig, low_sparsity: bool) -> Recognizer {
 
 /// The presets the behavioural scenarios hold for: name, config, and the ticks within which steady pointing is
 /// recognised: the paper's fast field (tau 0.2 s, n = 3) in 5; the recommended one in 9, its slower field (tau
-/// 0.3 s) rising from a lower resting level (h -0.45) to threshold in about 0.9 s even on clean cues.
-fn presets() -> [(&'static str, RecognizerConfig, usize); 2] {
-    [("paper", RecognizerConfig::paper(), 5), ("default", RecognizerConfig::default(), 9)]
+/// 0.3 s) rising from a lower resting level (h -0.45) to threshold in about 0.9 s even on clean cues; the fast
+/// one (`configs/fast.toml`: tau 0.25 s, h -0.42) in 5.
+fn presets() -> [(&'static str, RecognizerConfig, usize); 3] {
+    let fast = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../configs/fast.toml")).unwrap();
+    [
+        ("paper", RecognizerConfig::paper(), 5),
+        ("default", RecognizerConfig::default(), 9),
+        ("fast", RecognizerConfig::from_toml_str(&fast).unwrap(), 5),
+    ]
 }
 
 fn centre(rec: &Recognizer, id: u32) -> (f64, f64) {
