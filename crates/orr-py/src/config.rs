@@ -55,8 +55,8 @@ impl PyRecognizerConfig {
 
     /// A copy with `settings` changed and validated: each key a dotted key of the `[recognizer]` table as
     /// `orr-daemon` names its parameters (`"field.h"`, `"modalities[0].variance_m2"`, `"cues_per_tick"`), each
-    /// value a bool, int, float, str, or a list or dict of those (`[1.0, 1.25, 0.4]`, `{"cells": 1.0}`); an int
-    /// sets a float key. Raises `ConfigError` naming a key that is not in the table, a value of the wrong type,
+    /// value a bool, int, float (NumPy's scalars too), str, or a list or dict of those (`[1.0, 1.25, 0.4]`,
+    /// `{"cells": 1.0}`); an int sets a float key. Raises `ConfigError` naming a key that is not in the table, a value of the wrong type,
     /// or the rule a value breaks, and `TypeError` for a value that has no TOML form.
     fn with_settings(&self, settings: &Bound<'_, PyMapping>) -> PyResult<Self> {
         let mut pairs = Vec::new();
@@ -178,6 +178,13 @@ fn toml_text(value: &Bound<'_, PyAny>) -> Result<String, String> {
             texts.push(format!("{} = {}", toml::Value::String(k), toml_text(&v)?));
         }
         return Ok(format!("{{ {} }}", texts.join(", ")));
+    }
+    // NumPy's scalars (np.int64, np.float32, ...) are numbers without being int or float.
+    if let Ok(i) = value.extract::<i64>() {
+        return Ok(i.to_string());
+    }
+    if let Ok(f) = value.extract::<f64>() {
+        return Ok(toml::Value::Float(f).to_string());
     }
     Err(format!("a value of type {}", value.get_type().name().map_or_else(|_| "?".to_string(), |n| n.to_string())))
 }

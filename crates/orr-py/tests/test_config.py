@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 import orr
@@ -120,6 +121,10 @@ def test_with_settings_changes_the_named_keys_and_nothing_else() -> None:
         }
     ) == base
     assert base.with_settings({}) == base
+    # NumPy scalars are numbers too.
+    assert base.with_settings({"field.h": np.float32(-0.5), "max_persons": np.int64(3)}) == base.with_settings(
+        {"field.h": -0.5, "max_persons": 3}
+    )
 
 
 def test_with_settings_names_a_bad_key_a_bad_type_and_a_broken_rule() -> None:

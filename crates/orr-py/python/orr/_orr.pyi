@@ -1,7 +1,7 @@
 """Type stubs of the native module ``orr._orr`` (hand-written; checked by ``python -m mypy.stubtest orr._orr``)."""
 
 from os import PathLike
-from typing import List, Literal, Mapping, Optional, Sequence, Tuple, Union, final
+from typing import Any, List, Literal, Mapping, Optional, Sequence, Tuple, Union, final
 
 import numpy as np
 import numpy.typing as npt
@@ -9,7 +9,9 @@ import numpy.typing as npt
 __version__: str
 
 _F32Array = np.ndarray[Tuple[int, int], np.dtype[np.float32]]
-_TomlValue = Union[bool, int, float, str, Sequence["_TomlValue"], Mapping[str, "_TomlValue"]]
+_TomlValue = Union[
+    bool, int, float, str, np.integer[Any], np.floating[Any], Sequence["_TomlValue"], Mapping[str, "_TomlValue"]
+]
 
 class OrrError(ValueError):
     """Base of every error orr raises for a bad value."""
