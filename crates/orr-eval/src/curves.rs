@@ -36,10 +36,17 @@ impl CurvePoint {
 /// The curve name of the recommended field preset.
 pub const RECOMMENDED: &str = "field (recommended)";
 
+/// The curve name of the fast preset (`configs/fast.toml`), one point judged like the recommended one.
+pub const FAST: &str = "field (fast)";
+
+/// The presets the frontier verdict judges, each the default point of its curve.
+pub const JUDGED: [&str; 2] = [RECOMMENDED, FAST];
+
 /// The swept settings: `(curve, setting, is_default, method)`.
 ///
 /// - the field with the recommended preset: `tau_secs` (its time constant) and `h` (its resting level, the evidence
 ///   a peak needs: its decision rule), and the recommended point with `n_consecutive` 3;
+/// - the fast preset, one point;
 /// - the field with the paper preset: `n_consecutive`;
 /// - nearest, angle and vote: `n`;
 /// - Bayes: the threshold, at three stickinesses (`switch_per_tick`).
@@ -58,6 +65,7 @@ pub fn curve_methods() -> Vec<(String, String, bool, MethodSpec)> {
     let mut n3 = rec.clone();
     n3.recognition.n_consecutive = 3;
     out.push(field_point(RECOMMENDED, "tau 0.3 s, h -0.45, n 3".into(), false, n3));
+    out.push(field_point(FAST, "configs/fast.toml".into(), true, presets::fast()));
     for n in [1, 2, 3, 5] {
         let mut c = RecognizerConfig::paper();
         c.recognition.n_consecutive = n;

@@ -394,7 +394,7 @@ pub fn curves(points: &[CurvePoint], path: &Path) -> Result<(), PlotError> {
             }
             let ring = points
                 .iter()
-                .filter(|p| p.is_default && p.curve == crate::RECOMMENDED)
+                .filter(|p| p.is_default && crate::JUDGED.contains(&p.curve.as_str()))
                 .filter_map(|p| Some((p.ttr_secs(c)?, 100.0 * p.first_correct(c))));
             chart.draw_series(ring.map(|p| Circle::new(p, 9, BLACK.stroke_width(2)))).map_err(err)?;
             if c == 0 {

@@ -5,7 +5,7 @@ use std::fmt::Write as _;
 use orr_sim::conditions;
 
 use crate::{
-    CurvePoint, Estimate, Evaluation, PAPER_TABLE_II, RECOMMENDED, Rate, Variant, baseline_curves, best_within,
+    CurvePoint, Estimate, Evaluation, JUDGED, PAPER_TABLE_II, Rate, Variant, baseline_curves, best_within,
     condition_label,
 };
 
@@ -319,15 +319,25 @@ pub fn curves_table(points: &[CurvePoint]) -> String {
     s
 }
 
-/// The frontier verdict for the recommended preset (its default setting) in each condition: its point; whether it
-/// lies on or above every baseline's curve (each baseline's best first-correct at a TTR no greater than the
-/// preset's); the fastest baseline default's median TTR; and the best baseline-default first-correct.
+/// The frontier verdict for each judged preset ([`JUDGED`]: the recommended and the fast one, each its curve's
+/// default point) in each condition: its point; whether it lies on or above every baseline's curve (each
+/// baseline's best first-correct at a TTR no greater than the preset's); the fastest baseline default's median
+/// TTR; and the best baseline-default first-correct.
 pub fn frontier_table(points: &[CurvePoint]) -> String {
     let mut s = String::from(
-        "| condition | recommended: first correct % @ TTR s | best baseline at that TTR or faster (curve) | on or above every curve | fastest baseline default TTR s | best baseline default: first correct % (method @ TTR s) | ahead of every baseline default, within 0.2 s of the fastest |\n|---|---|---|---|---|---|---|\n",
+        "| preset | condition | first correct % @ TTR s | best baseline at that TTR or faster (curve) | on or above every curve | fastest baseline default TTR s | best baseline default: first correct % (method @ TTR s) | ahead of every baseline default, within 0.2 s of the fastest |\n|---|---|---|---|---|---|---|---|\n",
     );
-    let Some(rec) = points.iter().find(|p| p.curve == RECOMMENDED && p.is_default) else { return s };
     let baselines = baseline_curves(points);
+    for preset in JUDGED {
+        let Some(rec) = points.iter().find(|p| p.curve == preset && p.is_default) else { continue };
+        let name = preset.trim_start_matches("field (").trim_end_matches(')');
+        frontier_rows(points, &baselines, rec, name, &mut s);
+    }
+    s
+}
+
+/// [`frontier_table`]'s rows for one preset's point `rec`.
+fn frontier_rows(points: &[CurvePoint], baselines: &[String], rec: &CurvePoint, name: &str, s: &mut String) {
     for (c, cond) in conditions().iter().enumerate() {
         let Some(t) = rec.ttr_secs(c) else { continue };
         let fc = rec.first_correct(c);
@@ -345,7 +355,7 @@ pub fn frontier_table(points: &[CurvePoint]) -> String {
         let yes = |b: bool| if b { "yes" } else { "**no**" };
         let _ = writeln!(
             s,
-            "| {} | {:.1} @ {t:.2} | {:.1} ({best_curve}) | {} | {fastest:.2} | {:.1} ({top_label}) | {} |",
+            "| {name} | {} | {:.1} @ {t:.2} | {:.1} ({best_curve}) | {} | {fastest:.2} | {:.1} ({top_label}) | {} |",
             condition_label(cond),
             100.0 * fc,
             100.0 * best,
@@ -354,7 +364,6 @@ pub fn frontier_table(points: &[CurvePoint]) -> String {
             yes(fc > top_fc && t <= fastest + 0.2 + 1e-9),
         );
     }
-    s
 }
 
 /// `orr-eval try`'s table: per method, first recognised correct @ median time to recognition in each condition and
