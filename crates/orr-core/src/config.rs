@@ -285,11 +285,13 @@ impl RecognizerConfig {
     /// the evaluation on a family of simulated people supports (docs/EVALUATION.md, docs/MODEL.md "Beyond the
     /// paper"):
     ///
-    /// - divisive normalisation of the attention map (semi-saturation 0.01) and a lower resting level `h` -0.45:
-    ///   the most attended object gets a full-strength stimulus even when the undershooting head puts the gaze
-    ///   hits beyond it, and a peak needs its input instead of sustaining itself on the first, often wrong, object;
-    /// - `tau_secs` 0.3 and `n_consecutive` 1: the field integrates the noisy cues itself (the lower resting level
-    ///   is its evidence threshold), so the n-consecutive rule on top of it only adds delay;
+    /// - divisive normalisation of the attention map (semi-saturation 0.03) and a lower resting level `h` -0.42:
+    ///   the most attended object gets a nearly full stimulus even when the undershooting head puts the gaze hits
+    ///   beyond it, and a peak needs its input instead of sustaining itself on the first, often wrong, object;
+    /// - `tau_secs` 0.25 and `n_consecutive` 1: the field integrates the noisy cues itself (the lower resting level
+    ///   is its evidence threshold), so the n-consecutive rule on top of it only adds delay; this pair recognises
+    ///   as soon as the simple rules when people point (`configs/accurate.toml` waits 0.2 s longer and is right
+    ///   more often);
     /// - `c_mem` -6 gated by the input (`mem_gate_stimulus` 1.0): the memory trace inhibits where the field has
     ///   been active (habituation) instead of preshaping it, but only where the stimulus is weaker than the
     ///   normalised attention map's maximum of 1, so a peak the person keeps feeding is not worn down and a peak
@@ -298,18 +300,20 @@ impl RecognizerConfig {
     ///   "gaze is the broader one"), pointing at Table I's 0.06 m^2;
     /// - every cue since the previous tick drives the field (`cues_per_tick` all), not only each modality's
     ///   latest: at 15 Hz gaze a third of the frames were never used;
-    /// - the clarification on: after 0.3 s of two objects close in evidence (ambiguity >= 0.5) the referent
-    ///   names both.
+    /// - the clarification on: after 0.3 s of two objects close in evidence (ambiguity >= 0.6) the referent
+    ///   names both; 0.6, not the paper preset's 0.5, because neighbours 11.6 cm apart share the association
+    ///   radius, so a clear reference between them sits at an ambiguity of about 0.5.
     pub fn recommended() -> Self {
         let mut c = Self::paper();
         c.attention.normalization = Normalization::Divisive;
-        c.attention.semi_saturation = 0.01;
-        c.field.h = -0.45;
-        c.field.tau_secs = 0.3;
+        c.attention.semi_saturation = 0.03;
+        c.field.h = -0.42;
+        c.field.tau_secs = 0.25;
         c.field.c_mem = -6.0;
         c.field.mem_gate_stimulus = 1.0;
         c.recognition.n_consecutive = 1;
         c.recognition.clarify_secs = 0.3;
+        c.recognition.clarify_ambiguity = 0.6;
         c.cues_per_tick = CuesPerTick::All;
         c.modalities[GAZE].variance_m2 = 0.06;
         for m in &mut c.modalities {

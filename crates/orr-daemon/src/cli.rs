@@ -69,7 +69,7 @@ pub struct DemoArgs {
     /// Seed of the simulated person.
     #[arg(long, default_value_t = 7)]
     pub seed: u64,
-    /// The service's config file, as for `run` (default: the recommended preset); e.g. configs/fast.toml.
+    /// The service's config file, as for `run` (default: the recommended preset); e.g. configs/accurate.toml.
     #[arg(long, value_name = "FILE")]
     pub config: Option<PathBuf>,
 }

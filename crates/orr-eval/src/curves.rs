@@ -36,24 +36,24 @@ impl CurvePoint {
 /// The curve name of the recommended field preset.
 pub const RECOMMENDED: &str = "field (recommended)";
 
-/// The curve name of the fast preset (`configs/fast.toml`), one point judged like the recommended one.
-pub const FAST: &str = "field (fast)";
+/// The curve name of the accurate preset (`configs/accurate.toml`), one point judged like the recommended one.
+pub const ACCURATE: &str = "field (accurate)";
 
 /// The presets the frontier verdict judges, each the default point of its curve.
-pub const JUDGED: [&str; 2] = [RECOMMENDED, FAST];
+pub const JUDGED: [&str; 2] = [RECOMMENDED, ACCURATE];
 
 /// The swept settings: `(curve, setting, is_default, method)`.
 ///
 /// - the field with the recommended preset: `tau_secs` (its time constant) and `h` (its resting level, the evidence
 ///   a peak needs: its decision rule), and the recommended point with `n_consecutive` 3;
-/// - the fast preset, one point;
+/// - the accurate preset, one point;
 /// - the field with the paper preset: `n_consecutive`;
 /// - nearest, angle and vote: `n`;
 /// - Bayes: the threshold, at three stickinesses (`switch_per_tick`).
 pub fn curve_methods() -> Vec<(String, String, bool, MethodSpec)> {
     let mut out = Vec::new();
     let rec = presets::recommended();
-    for tau in [0.2, 0.3, 0.4, 0.5] {
+    for tau in [0.2, 0.25, 0.3, 0.4, 0.5] {
         for h in [-0.35, -0.42, -0.45, -0.5] {
             let mut c = rec.clone();
             c.field.tau_secs = tau;
@@ -64,8 +64,8 @@ pub fn curve_methods() -> Vec<(String, String, bool, MethodSpec)> {
     }
     let mut n3 = rec.clone();
     n3.recognition.n_consecutive = 3;
-    out.push(field_point(RECOMMENDED, "tau 0.3 s, h -0.45, n 3".into(), false, n3));
-    out.push(field_point(FAST, "configs/fast.toml".into(), true, presets::fast()));
+    out.push(field_point(RECOMMENDED, "tau 0.25 s, h -0.42, n 3".into(), false, n3));
+    out.push(field_point(ACCURATE, "configs/accurate.toml".into(), true, presets::accurate()));
     for n in [1, 2, 3, 5] {
         let mut c = RecognizerConfig::paper();
         c.recognition.n_consecutive = n;

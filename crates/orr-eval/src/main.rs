@@ -114,7 +114,7 @@ fn run_curves(args: &RunArgs) -> Result<()> {
     let secs = start.elapsed().as_secs_f64();
     let command = format!("cargo run --release -p orr-eval -- curves --trials {trials} --seed {seed}{who}");
     let text = format!(
-        "The recommended and the fast preset against every baseline's curve, {trials} trials per condition, seed {seed}:\n\n{}\n\
+        "The recommended and the accurate preset against every baseline's curve, {trials} trials per condition, seed {seed}:\n\n{}\n\
          Every setting (the method's default in bold):\n\n{}",
         report::frontier_table(&points),
         report::curves_table(&points),

@@ -14,12 +14,13 @@ pub fn recommended() -> RecognizerConfig {
     RecognizerConfig::recommended()
 }
 
-/// The fast preset, `configs/fast.toml` as shipped: the recommended preset with `tau_secs` 0.25, `h` -0.42 and
-/// `semi_saturation` 0.03, for a robot that must answer as soon as a simple rule when people point
-/// (docs/EVALUATION.md, "The fast preset").
-pub fn fast() -> RecognizerConfig {
+/// The accurate preset, `configs/accurate.toml` as shipped: the recommended preset with the previous default's
+/// `tau_secs` 0.3, `h` -0.45 and `semi_saturation` 0.01, for a robot that would rather wait 0.2 s longer than
+/// turn to the wrong object (docs/EVALUATION.md, "The accurate preset").
+pub fn accurate() -> RecognizerConfig {
     #[allow(clippy::expect_used)] // the shipped file; a test parses it too
-    RecognizerConfig::from_toml_str(include_str!("../../../configs/fast.toml")).expect("configs/fast.toml is valid")
+    RecognizerConfig::from_toml_str(include_str!("../../../configs/accurate.toml"))
+        .expect("configs/accurate.toml is valid")
 }
 
 /// The second round's preset (it was `configs/tuned.toml`), fitted to the single calibrated person; kept for the
@@ -58,12 +59,12 @@ pub fn tuned_fast() -> RecognizerConfig {
     c
 }
 
-/// The methods of the main evaluation, in table order: the field with the recommended, the fast, the paper and the
-/// second round's (tuned) presets, then the four baselines.
+/// The methods of the main evaluation, in table order: the field with the recommended, the accurate, the paper and
+/// the second round's (tuned) presets, then the four baselines.
 pub fn compared_methods() -> Vec<MethodSpec> {
     let mut m = vec![
         MethodSpec::field("field (recommended)", recommended()),
-        MethodSpec::field("field (fast)", fast()),
+        MethodSpec::field("field (accurate)", accurate()),
         MethodSpec::field("field (paper)", paper()),
         MethodSpec::field("field (tuned, round 2)", tuned()),
     ];

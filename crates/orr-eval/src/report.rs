@@ -319,7 +319,7 @@ pub fn curves_table(points: &[CurvePoint]) -> String {
     s
 }
 
-/// The frontier verdict for each judged preset ([`JUDGED`]: the recommended and the fast one, each its curve's
+/// The frontier verdict for each judged preset ([`JUDGED`]: the recommended and the accurate one, each its curve's
 /// default point) in each condition: its point; whether it lies on or above every baseline's curve (each
 /// baseline's best first-correct at a TTR no greater than the preset's); the fastest baseline default's median
 /// TTR; and the best baseline-default first-correct.

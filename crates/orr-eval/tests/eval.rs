@@ -226,7 +226,9 @@ fn command_smoke_run_writes_tables_csv_and_plots() {
         .unwrap();
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let stdout = String::from_utf8(out.stdout).unwrap();
-    assert!(stdout.contains("| condition | paper A | paper B | field (recommended) | field (fast) | field (paper) |"));
+    assert!(
+        stdout.contains("| condition | paper A | paper B | field (recommended) | field (accurate) | field (paper) |")
+    );
     assert!(stdout.contains("| low / gazing | 66.67 | 41.67 |"));
     for f in ["table.md", "summary.csv", "ttr.csv", "success.png", "ttr.png"] {
         let meta = std::fs::metadata(dir.path().join(f)).unwrap();
@@ -267,10 +269,13 @@ fn command_smoke_curves_write_every_setting_and_the_frontier_verdict() {
     );
     let defaults = orr_eval::curve_methods().iter().filter(|(c, _, d, _)| *d && c == orr_eval::RECOMMENDED).count();
     assert_eq!(defaults, 1, "the recommended preset is one point of its own curve");
-    // The verdict judges the recommended and the fast preset (in each condition where it recognised anything; with
+    // The verdict judges the recommended and the accurate preset (in each condition where it recognised anything; with
     // one trial that is not every condition).
-    for preset in ["recommended", "fast"] {
-        assert!(md.lines().any(|l| l.starts_with(&format!("| {preset} | high / pointing+gazing | "))), "{preset}: {md}");
+    for preset in ["recommended", "accurate"] {
+        assert!(
+            md.lines().any(|l| l.starts_with(&format!("| {preset} | high / pointing+gazing | "))),
+            "{preset}: {md}"
+        );
     }
 }
 
@@ -348,7 +353,7 @@ fn command_smoke_switching_writes_its_table_and_csv() {
         ),
         "{md}"
     );
-    assert!(md.contains("| condition | field (recommended) | field (fast) | field (paper) |"), "{md}");
+    assert!(md.contains("| condition | field (recommended) | field (accurate) | field (paper) |"), "{md}");
     let csv = std::fs::read_to_string(dir.path().join("switching.csv")).unwrap();
     assert_eq!(csv.lines().count(), 1 + presets::compared_methods().len() * 4);
     assert!(!csv.lines().next().unwrap().contains("paper_a"));

@@ -84,7 +84,7 @@ def test_with_settings_changes_the_named_keys_and_nothing_else() -> None:
     base = orr.RecognizerConfig()
     c = base.with_settings(
         {
-            "field.h": -0.42,
+            "field.h": -0.5,
             "field.tau_secs": 1,  # an int sets a float key
             "cues_per_tick": "latest",
             "modalities[0].variance_m2": 0.03,
@@ -92,15 +92,15 @@ def test_with_settings_changes_the_named_keys_and_nothing_else() -> None:
             "kernel.sigma": {"cells": 1.0},
         }
     )
-    assert (c.field_params.h, c.field_params.tau) == (-0.42, 1.0)
+    assert (c.field_params.h, c.field_params.tau) == (-0.5, 1.0)
     assert (base.cues_per_tick, c.cues_per_tick) == ("all", "latest")
     assert orr.RecognizerConfig.paper().cues_per_tick == "latest"
     # The same as the shipped file with those keys edited.
     path = Path(__file__).resolve().parents[3] / "configs" / "recommended.toml"
     text = path.read_text()
     for old, new in [
-        ("h = -0.45 ", "h = -0.42 "),
-        ("tau_secs = 0.3 ", "tau_secs = 1.0 "),
+        ("h = -0.42 ", "h = -0.5 "),
+        ("tau_secs = 0.25 ", "tau_secs = 1.0 "),
         ('cues_per_tick = "all"', 'cues_per_tick = "latest"'),
         ("variance_m2 = 0.06            # CHANGED (Table I 0.03", "variance_m2 = 0.03            # (Table I 0.03"),
         ("rest_target_m = [1.0, 1.25, 0.4]", "rest_target_m = [1.0, 1.2, 0.5]"),
@@ -112,8 +112,8 @@ def test_with_settings_changes_the_named_keys_and_nothing_else() -> None:
     # Everything not named is the base's: setting the keys back gives the base again.
     assert c.with_settings(
         {
-            "field.h": -0.45,
-            "field.tau_secs": 0.3,
+            "field.h": -0.42,
+            "field.tau_secs": 0.25,
             "cues_per_tick": "all",
             "modalities[0].variance_m2": 0.06,
             "rest_target_m": [1.0, 1.25, 0.4],
@@ -139,12 +139,12 @@ def test_with_settings_names_a_bad_key_a_bad_type_and_a_broken_rule() -> None:
         c.with_settings({"field.h": None})  # type: ignore[dict-item]
 
 
-def test_the_fast_preset_file_names_only_what_it_changes() -> None:
-    path = Path(__file__).resolve().parents[3] / "configs" / "fast.toml"
-    fast = orr.RecognizerConfig.from_toml(path)
-    keys = {"field.tau_secs": 0.25, "field.h": -0.42, "attention.semi_saturation": 0.03}
-    assert fast == orr.RecognizerConfig().with_settings(keys)
+def test_the_accurate_preset_file_names_only_what_it_changes() -> None:
+    path = Path(__file__).resolve().parents[3] / "configs" / "accurate.toml"
+    accurate = orr.RecognizerConfig.from_toml(path)
+    keys = {"field.tau_secs": 0.3, "field.h": -0.45, "attention.semi_saturation": 0.01}
+    assert accurate == orr.RecognizerConfig().with_settings(keys) != orr.RecognizerConfig()
     # A nested table given in part keeps the default's other keys (not the paper's).
-    partial = orr.RecognizerConfig.from_toml_str("[recognizer.field]\nh = -0.42\n")
-    assert partial == orr.RecognizerConfig().with_settings({"field.h": -0.42})
+    partial = orr.RecognizerConfig.from_toml_str("[recognizer.field]\nh = -0.5\n")
+    assert partial == orr.RecognizerConfig().with_settings({"field.h": -0.5})
     assert partial.field_params.c_mem == orr.RecognizerConfig().field_params.c_mem != orr.RecognizerConfig.paper().field_params.c_mem

@@ -79,12 +79,12 @@ fn demo_runs_the_service_with_the_given_config_and_refuses_a_bad_one_before_star
     assert!(stderr.contains("recognizer.field.tau_secs"), "{stderr}");
     assert!(out.stdout.is_empty(), "nothing started: {}", String::from_utf8_lossy(&out.stdout));
 
-    // The fast preset through the real daemon in real time: every reference is followed.
-    let fast = workspace_root().join("configs/fast.toml");
-    let out = run_cli(&["demo", "--config", fast.to_str().expect("utf-8")]);
+    // The accurate preset through the real daemon in real time: every reference is followed.
+    let accurate = workspace_root().join("configs/accurate.toml");
+    let out = run_cli(&["demo", "--config", accurate.to_str().expect("utf-8")]);
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert!(out.status.success(), "{stdout}\n{}", String::from_utf8_lossy(&out.stderr));
-    assert!(stdout.contains(&format!("with {}", fast.display())), "{stdout}");
+    assert!(stdout.contains(&format!("with {}", accurate.display())), "{stdout}");
     assert!(stdout.contains("4 of 4 references recognized correctly"), "{stdout}");
     assert!(stdout.contains("daemon stopped cleanly"), "{stdout}");
 }

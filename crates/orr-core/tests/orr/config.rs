@@ -64,18 +64,18 @@ fn settings_change_dotted_keys_and_are_validated_like_a_file() {
     let base = RecognizerConfig::recommended();
     let c = base
         .with_settings([
-            ("field.h", "-0.42"),
+            ("field.h", "-0.5"),
             ("cues_per_tick", "\"latest\""),
             ("modalities[1].weight", "2"),
             ("rest_target_m", "[1.0,1.5,0.4]"),
         ])
         .unwrap();
-    assert_eq!(c.field.h, -0.42);
+    assert_eq!(c.field.h, -0.5);
     assert_eq!(c.cues_per_tick, CuesPerTick::Latest);
     assert_eq!(c.modalities[1].weight, 2.0, "an integer sets a number key");
     assert_eq!(c.rest_target_m, [1.0, 1.5, 0.4]);
     let mut expected = base.clone();
-    (expected.field.h, expected.cues_per_tick, expected.modalities[1].weight) = (-0.42, CuesPerTick::Latest, 2.0);
+    (expected.field.h, expected.cues_per_tick, expected.modalities[1].weight) = (-0.5, CuesPerTick::Latest, 2.0);
     expected.rest_target_m = [1.0, 1.5, 0.4];
     assert_eq!(c, expected, "nothing else changes");
     assert_eq!(base.with_settings([]).unwrap(), base);
@@ -98,10 +98,10 @@ fn settings_change_dotted_keys_and_are_validated_like_a_file() {
 fn a_key_left_out_at_any_depth_is_the_default_presets() {
     let d = RecognizerConfig::default();
     // One key of a nested table: the table's other keys are the default's, not the paper's.
-    let c = RecognizerConfig::from_toml_str("[recognizer.field]\nh = -0.42\n").unwrap();
-    assert_eq!(c, d.with_settings([("field.h", "-0.42")]).unwrap());
-    assert_eq!((c.field.c_mem, c.field.mem_gate_stimulus, c.field.tau_secs), (-6.0, 1.0, 0.3));
-    let c = RecognizerConfig::from_toml_str("[recognizer.attention]\nsemi_saturation = 0.03\n").unwrap();
+    let c = RecognizerConfig::from_toml_str("[recognizer.field]\nh = -0.5\n").unwrap();
+    assert_eq!(c, d.with_settings([("field.h", "-0.5")]).unwrap());
+    assert_eq!((c.field.c_mem, c.field.mem_gate_stimulus, c.field.tau_secs), (-6.0, 1.0, 0.25));
+    let c = RecognizerConfig::from_toml_str("[recognizer.attention]\nsemi_saturation = 0.2\n").unwrap();
     assert_eq!(c.attention.normalization, orr_core::Normalization::Divisive);
     // A list of modalities replaces the default's list; a kernel table replaces the default's kernel.
     let one = "[[recognizer.modalities]]\nname = \"gaze\"\nvariance_m2 = 0.04\n";
@@ -119,11 +119,12 @@ fn a_key_left_out_at_any_depth_is_the_default_presets() {
 }
 
 #[test]
-fn the_shipped_fast_preset_is_the_default_with_three_keys_changed() {
-    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../configs/fast.toml")).unwrap();
-    let fast = RecognizerConfig::from_toml_str(&text).unwrap();
+fn the_shipped_accurate_preset_is_the_default_with_three_keys_changed() {
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../configs/accurate.toml")).unwrap();
+    let accurate = RecognizerConfig::from_toml_str(&text).unwrap();
     let expected = RecognizerConfig::default()
-        .with_settings([("field.tau_secs", "0.25"), ("field.h", "-0.42"), ("attention.semi_saturation", "0.03")])
+        .with_settings([("field.tau_secs", "0.3"), ("field.h", "-0.45"), ("attention.semi_saturation", "0.01")])
         .unwrap();
-    assert_eq!(fast, expected);
+    assert_eq!(accurate, expected);
+    assert_ne!(accurate, RecognizerConfig::default());
 }

@@ -24,15 +24,16 @@ fn recognizer_with(config: RecognizerConfig, low_sparsity: bool) -> Recognizer {
 }
 
 /// The presets the behavioural scenarios hold for: name, config, and the ticks within which steady pointing is
-/// recognised: the paper's fast field (tau 0.2 s, n = 3) in 5; the recommended one in 9, its slower field (tau
-/// 0.3 s) rising from a lower resting level (h -0.45) to threshold in about 0.9 s even on clean cues; the fast
-/// one (`configs/fast.toml`: tau 0.25 s, h -0.42) in 5.
+/// recognised: the paper's fast field (tau 0.2 s, n = 3) in 5; the recommended one (the default) in 5, its field
+/// (tau 0.25 s) rising from a lower resting level (h -0.42) to threshold in about half a second on clean cues;
+/// the accurate one (`configs/accurate.toml`: tau 0.3 s, h -0.45) in 9.
 fn presets() -> [(&'static str, RecognizerConfig, usize); 3] {
-    let fast = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../configs/fast.toml")).unwrap();
+    let accurate =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../configs/accurate.toml")).unwrap();
     [
         ("paper", RecognizerConfig::paper(), 5),
-        ("default", RecognizerConfig::default(), 9),
-        ("fast", RecognizerConfig::from_toml_str(&fast).unwrap(), 5),
+        ("default", RecognizerConfig::default(), 5),
+        ("accurate", RecognizerConfig::from_toml_str(&accurate).unwrap(), 9),
     ]
 }
 
