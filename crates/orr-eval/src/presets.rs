@@ -18,7 +18,7 @@ pub fn recommended() -> RecognizerConfig {
 /// `tau_secs` 0.3, `h` -0.45 and `semi_saturation` 0.01, for a robot that would rather wait 0.2 s longer than
 /// turn to the wrong object (docs/EVALUATION.md, "The accurate preset").
 pub fn accurate() -> RecognizerConfig {
-    #[allow(clippy::expect_used)] // the shipped file; a test parses it too
+    // The shipped file; orr-core's tests parse it too.
     RecognizerConfig::from_toml_str(include_str!("../../../configs/accurate.toml"))
         .expect("configs/accurate.toml is valid")
 }

@@ -56,8 +56,8 @@ impl PyRecognizerConfig {
     /// A copy with `settings` changed and validated: each key a dotted key of the `[recognizer]` table as
     /// `orr-daemon` names its parameters (`"field.h"`, `"modalities[0].variance_m2"`, `"cues_per_tick"`), each
     /// value a bool, int, float (NumPy's scalars too), str, or a list or dict of those (`[1.0, 1.25, 0.4]`,
-    /// `{"cells": 1.0}`); an int sets a float key. Raises `ConfigError` naming a key that is not in the table, a value of the wrong type,
-    /// or the rule a value breaks, and `TypeError` for a value that has no TOML form.
+    /// `{"cells": 1.0}`); an int sets a float key. Raises `ConfigError` naming a key that is not in the table, a
+    /// value of the wrong type, or the rule a value breaks, and `TypeError` for a value that has no TOML form.
     fn with_settings(&self, settings: &Bound<'_, PyMapping>) -> PyResult<Self> {
         let mut pairs = Vec::new();
         for item in settings.items()?.iter() {
