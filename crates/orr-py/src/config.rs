@@ -3,7 +3,7 @@
 use orr_core::{CuesPerTick, RecognizerConfig};
 use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
-use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyMapping, PyString, PyTuple};
+use pyo3::types::{PyBool, PyDict, PyInt, PyList, PyMapping, PyString, PyTuple};
 
 use crate::errors::config_err;
 use crate::params::PyFieldParams;
@@ -158,10 +158,6 @@ fn toml_text(value: &Bound<'_, PyAny>) -> Result<String, String> {
     if value.is_instance_of::<PyInt>() {
         return value.extract::<i64>().map(|i| i.to_string()).map_err(|_| "an int beyond 64 bits".to_string());
     }
-    if value.is_instance_of::<PyFloat>() {
-        let f: f64 = value.extract().map_err(|_| "a float")?;
-        return Ok(toml::Value::Float(f).to_string());
-    }
     if value.is_instance_of::<PyString>() {
         let s: String = value.extract().map_err(|_| "a str")?;
         return Ok(toml::Value::String(s).to_string());
@@ -179,7 +175,8 @@ fn toml_text(value: &Bound<'_, PyAny>) -> Result<String, String> {
         }
         return Ok(format!("{{ {} }}", texts.join(", ")));
     }
-    // NumPy's scalars (np.int64, np.float32, ...) are numbers without being int or float.
+    // A float, or one of NumPy's scalars (np.int64, np.float32, ...): numbers without being int or float. An
+    // integer-like value (`__index__`) is an integer; a float has no `__index__`, so it is not cut to one.
     if let Ok(i) = value.extract::<i64>() {
         return Ok(i.to_string());
     }
