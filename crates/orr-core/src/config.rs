@@ -189,8 +189,16 @@ impl Default for RecognitionConfig {
 pub struct RecognizerConfig {
     /// Tick length, seconds (the paper: 0.1).
     pub dt_secs: f64,
-    /// A cue older than this stops stimulating, seconds.
+    /// A cue older than this stops stimulating, seconds; a person with no cue this recent is idle (nothing is
+    /// recognised).
     pub cue_timeout_secs: f64,
+    /// How long a modality's latest cue drives the field without a newer one, seconds of field time from the first
+    /// tick it was the modality's latest at: it drives that tick and every step that begins less than this after
+    /// it (0.1 s at 0.1 s ticks: that tick and the next). After that the person stays tracked (and their
+    /// recognition held) until `cue_timeout_secs`, but the cue no longer stimulates. Beyond the paper, which holds
+    /// the latest cue until the timeout: at the paper preset's value (equal to the timeout) the timeout binds
+    /// first. 0 = each cue drives only the first tick it is the latest at.
+    pub cue_hold_secs: f64,
     /// Which of a modality's cues drive the field at a tick: its latest (the paper) or every one since the
     /// previous tick.
     pub cues_per_tick: CuesPerTick,
@@ -245,6 +253,7 @@ impl RecognizerConfig {
         Self {
             dt_secs: 0.1,
             cue_timeout_secs: 1.0,
+            cue_hold_secs: 1.0,
             cues_per_tick: CuesPerTick::Latest,
             off_table_margin_m: 0.25,
             max_persons: 8,
@@ -285,13 +294,16 @@ impl RecognizerConfig {
     /// the evaluation on a family of simulated people supports (docs/EVALUATION.md, docs/MODEL.md "Beyond the
     /// paper"):
     ///
-    /// - divisive normalisation of the attention map (semi-saturation 0.03) and a lower resting level `h` -0.42:
+    /// - divisive normalisation of the attention map (semi-saturation 0.02) and a lower resting level `h` -0.38:
     ///   the most attended object gets a nearly full stimulus even when the undershooting head puts the gaze hits
     ///   beyond it, and a peak needs its input instead of sustaining itself on the first, often wrong, object;
-    /// - `tau_secs` 0.25 and `n_consecutive` 1: the field integrates the noisy cues itself (the lower resting level
+    /// - `tau_secs` 0.26 and `n_consecutive` 1: the field integrates the noisy cues itself (the lower resting level
     ///   is its evidence threshold), so the n-consecutive rule on top of it only adds delay; this pair recognises
-    ///   as soon as the simple rules when people point (`configs/accurate.toml` waits 0.2 s longer and is right
-    ///   more often);
+    ///   within 0.2 s of the simple rules in all four of the paper's conditions (`configs/accurate.toml` waits
+    ///   0.1 s longer in gazing and is right more often);
+    /// - a cue hold of 0.1 s (`cue_hold_secs`): a modality's latest cue drives the field for the tick it arrives
+    ///   for and one more, not until the 1 s timeout, so a lone stray frame (a resting look at the robot whose
+    ///   noisy ray grazes the table) cannot drive the field at full normalised strength for a second;
     /// - `c_mem` -6 gated by the input (`mem_gate_stimulus` 1.0): the memory trace inhibits where the field has
     ///   been active (habituation) instead of preshaping it, but only where the stimulus is weaker than the
     ///   normalised attention map's maximum of 1, so a peak the person keeps feeding is not worn down and a peak
@@ -306,9 +318,10 @@ impl RecognizerConfig {
     pub fn recommended() -> Self {
         let mut c = Self::paper();
         c.attention.normalization = Normalization::Divisive;
-        c.attention.semi_saturation = 0.03;
-        c.field.h = -0.42;
-        c.field.tau_secs = 0.25;
+        c.attention.semi_saturation = 0.02;
+        c.field.h = -0.38;
+        c.field.tau_secs = 0.26;
+        c.cue_hold_secs = 0.1;
         c.field.c_mem = -6.0;
         c.field.mem_gate_stimulus = 1.0;
         c.recognition.n_consecutive = 1;
@@ -424,6 +437,9 @@ impl RecognizerConfig {
         };
         positive("dt_secs", self.dt_secs, " s")?;
         positive("cue_timeout_secs", self.cue_timeout_secs, " s")?;
+        if !(self.cue_hold_secs.is_finite() && self.cue_hold_secs >= 0.0) {
+            return bad("cue_hold_secs", format!("must be finite and >= 0 s, got {}", self.cue_hold_secs));
+        }
         positive("person_forget_secs", self.person_forget_secs, " s")?;
         if !(self.off_table_margin_m.is_finite() && self.off_table_margin_m >= 0.0) {
             return bad("off_table_margin_m", format!("must be finite and >= 0 m, got {}", self.off_table_margin_m));

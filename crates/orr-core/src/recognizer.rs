@@ -225,6 +225,8 @@ struct ActiveCue {
     y_m: f64,
     variance_m2: f64,
     weight: f32,
+    /// The first tick this cue was a modality's latest at (`None` until then): `cue_hold_secs` counts from it.
+    held_since_ns: Option<i64>,
 }
 
 #[derive(Debug)]
@@ -489,7 +491,7 @@ impl Recognizer {
         }
         let variance_m2 = cue.variance_m2.or(derived).unwrap_or(modality.variance_m2);
         let weight = (modality.weight * f64::from(confidence)) as f32;
-        let active = ActiveCue { stamp_ns: cue.stamp_ns, x_m, y_m, variance_m2, weight };
+        let active = ActiveCue { stamp_ns: cue.stamp_ns, x_m, y_m, variance_m2, weight, held_since_ns: None };
         if let Some(p) = self.persons.get(&cue.person_id) {
             if let Some(latest) = p.cues[cue.modality].filter(|c| c.stamp_ns > cue.stamp_ns) {
                 return Err(CueError::StampBackwards { stamp_ns: cue.stamp_ns, latest_ns: latest.stamp_ns });
@@ -632,7 +634,7 @@ impl Recognizer {
         let mut persons = std::mem::take(&mut self.persons);
         for (&person_id, p) in &mut persons {
             p.expire_cues(now_ns, clock.timeout_ns);
-            let active = self.stimulate(p, dt_secs);
+            let active = self.stimulate(p, now_ns, &clock, dt_secs);
             let peak = p.field.peak();
             if active {
                 p.last_active_ns = now_ns;
@@ -673,12 +675,21 @@ impl Recognizer {
     }
 
     /// Builds the person's attention map (Eq. 5 and 6, maps.rs) and steps their field with it; returns whether any
-    /// cue is active.
-    fn stimulate(&mut self, p: &mut Person, dt_secs: f64) -> bool {
-        // A modality's cues since the previous tick share its weight; without two or more, its latest drives.
+    /// cue with a weight is live (within `cue_timeout_secs`), whether or not it still drives the field.
+    fn stimulate(&mut self, p: &mut Person, now_ns: i64, clock: &TickClock, dt_secs: f64) -> bool {
+        for latest in p.cues.iter_mut().flatten() {
+            latest.held_since_ns.get_or_insert(now_ns);
+        }
+        // The step runs from `start` to `now`: a cue drives it if it begins less than the hold after the first
+        // tick the cue drove, so the cue covers at least `cue_hold_secs` of field time whatever the step lengths.
+        let start = now_ns.saturating_sub(clock.dt_ns);
+        let holds = |c: &ActiveCue| c.held_since_ns.is_some_and(|since| start.saturating_sub(since) < clock.hold_ns);
+        // A modality's cues since the previous tick share its weight; without two or more, its latest drives the
+        // steps that begin within `cue_hold_secs` of the first tick it was the latest at.
         let cues = p.cues.iter().zip(&p.fresh).flat_map(|(latest, fresh)| {
-            let (cues, share) = match fresh.len() {
-                0 | 1 => (latest.as_slice(), 1.0),
+            let (cues, share): (&[ActiveCue], f32) = match fresh.len() {
+                0 | 1 if latest.as_ref().is_some_and(holds) => (latest.as_slice(), 1.0),
+                0 | 1 => (&[], 1.0),
                 k => (fresh.as_slice(), 1.0 / k as f32),
             };
             cues.iter().map(move |c| ((c.x_m, c.y_m), c.variance_m2, c.weight * share))
@@ -688,7 +699,7 @@ impl Recognizer {
         attention_map(&self.gesture, total_weight, &self.object_map, &self.config.attention, &mut p.stimulus);
         // A stimulus of the field's own size built from finite numbers cannot be refused.
         let _ = p.field.step(&p.stimulus, dt_secs);
-        total_weight > 0.0
+        p.cues.iter().flatten().any(|c| c.weight > 0.0)
     }
 
     /// Selection (Eq. 7): a peak at or above threshold names the nearest object within the association radius.
@@ -721,6 +732,8 @@ impl Recognizer {
 /// The tick's durations in nanoseconds.
 struct TickClock {
     timeout_ns: i64,
+    /// How long a modality's latest cue drives the field without a newer one.
+    hold_ns: i64,
     forget_ns: i64,
     /// The configured tick (at least 1 ns, so a streak always grows and divisions are defined).
     tick_ns: i64,
@@ -735,6 +748,7 @@ impl TickClock {
         let ns = |secs: f64| (secs * 1e9).round() as i64;
         Self {
             timeout_ns: ns(config.cue_timeout_secs),
+            hold_ns: ns(config.cue_hold_secs),
             forget_ns: ns(config.person_forget_secs),
             tick_ns: ns(config.dt_secs).max(1),
             dt_ns: ns(dt_secs).max(1),

@@ -42,19 +42,24 @@ pub const ACCURATE: &str = "field (accurate)";
 /// The presets the frontier verdict judges, each the default point of its curve.
 pub const JUDGED: [&str; 2] = [RECOMMENDED, ACCURATE];
 
+/// The short cue timeout (majority vote: window) the simple rules are also swept at, seconds: for them it is what
+/// the cue hold (`cue_hold_secs`) is for the field.
+pub const SHORT_TIMEOUT_SECS: f64 = 0.2;
+
 /// The swept settings: `(curve, setting, is_default, method)`.
 ///
 /// - the field with the recommended preset: `tau_secs` (its time constant) and `h` (its resting level, the evidence
 ///   a peak needs: its decision rule), and the recommended point with `n_consecutive` 3;
 /// - the accurate preset, one point;
 /// - the field with the paper preset: `n_consecutive`;
-/// - nearest, angle and vote: `n`;
+/// - nearest, angle and vote: `n`, at their default cue timeout (vote: window) of 1 s and at
+///   [`SHORT_TIMEOUT_SECS`];
 /// - Bayes: the threshold, at three stickinesses (`switch_per_tick`).
 pub fn curve_methods() -> Vec<(String, String, bool, MethodSpec)> {
     let mut out = Vec::new();
     let rec = presets::recommended();
-    for tau in [0.2, 0.25, 0.3, 0.4, 0.5] {
-        for h in [-0.35, -0.42, -0.45, -0.5] {
+    for tau in [0.2, 0.26, 0.3, 0.4, 0.5] {
+        for h in [-0.35, -0.38, -0.42, -0.45, -0.5] {
             let mut c = rec.clone();
             c.field.tau_secs = tau;
             c.field.h = h;
@@ -64,7 +69,7 @@ pub fn curve_methods() -> Vec<(String, String, bool, MethodSpec)> {
     }
     let mut n3 = rec.clone();
     n3.recognition.n_consecutive = 3;
-    out.push(field_point(RECOMMENDED, "tau 0.25 s, h -0.42, n 3".into(), false, n3));
+    out.push(field_point(RECOMMENDED, "tau 0.26 s, h -0.38, n 3".into(), false, n3));
     out.push(field_point(ACCURATE, "configs/accurate.toml".into(), true, presets::accurate()));
     for n in [1, 2, 3, 5] {
         let mut c = RecognizerConfig::paper();
@@ -72,13 +77,22 @@ pub fn curve_methods() -> Vec<(String, String, bool, MethodSpec)> {
         out.push(field_point("field (paper)", format!("n {n}"), n == 3, c));
     }
     let base = BaselineConfig::default();
-    for n in [1, 2, 3, 5, 8] {
-        let b = BaselineConfig { n_consecutive: n, ..base };
-        let d = n == base.n_consecutive;
-        out.push(("nearest hit".into(), format!("n {n}"), d, MethodSpec::Nearest(b)));
-        out.push(("smallest angle".into(), format!("n {n}"), d, MethodSpec::Angle(b)));
-        let v = VoteConfig { n_consecutive: n, ..VoteConfig::default() };
-        out.push(("majority vote".into(), format!("n {n}"), d, MethodSpec::Vote(v)));
+    let vote = VoteConfig::default();
+    // Each at its default cue timeout (vote: window) and at the short one that suits them as the cue hold suits
+    // the field: a stale cue repeated for n ticks is n identical decisions.
+    for timeout in [base.cue_timeout_secs, SHORT_TIMEOUT_SECS] {
+        for n in [1, 2, 3, 5, 8] {
+            let b = BaselineConfig { n_consecutive: n, cue_timeout_secs: timeout };
+            let d = b == base;
+            let setting = |what| match timeout == base.cue_timeout_secs {
+                true => format!("n {n}"),
+                false => format!("n {n}, {what} {timeout} s"),
+            };
+            out.push(("nearest hit".into(), setting("timeout"), d, MethodSpec::Nearest(b)));
+            out.push(("smallest angle".into(), setting("timeout"), d, MethodSpec::Angle(b)));
+            let v = VoteConfig { n_consecutive: n, window_secs: timeout };
+            out.push(("majority vote".into(), setting("window"), v == vote, MethodSpec::Vote(v)));
+        }
     }
     let bayes = BayesConfig::default();
     for switch in [0.005, 0.02, 0.1] {

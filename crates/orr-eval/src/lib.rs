@@ -29,7 +29,9 @@ pub mod report;
 mod sweep;
 
 pub use cues::{EvalCue, modality_index, scene_objects, table_cues, trial_inputs};
-pub use curves::{ACCURATE, CurvePoint, JUDGED, RECOMMENDED, baseline_curves, best_within, curve_methods, curves};
+pub use curves::{
+    ACCURATE, CurvePoint, JUDGED, RECOMMENDED, SHORT_TIMEOUT_SECS, baseline_curves, best_within, curve_methods, curves,
+};
 pub use eval::{
     BOOTSTRAP_RESAMPLES, BOOTSTRAP_SEED, Cell, Estimate, EvalError, Evaluation, MethodRun, PAPER_TABLE_II, Population,
     Rate, TICK_SECS, Timeline, condition_label, evaluate, evaluate_on, evaluate_switching_on, run_trial,

@@ -14,9 +14,9 @@ pub fn recommended() -> RecognizerConfig {
     RecognizerConfig::recommended()
 }
 
-/// The accurate preset, `configs/accurate.toml` as shipped: the recommended preset with the previous default's
-/// `tau_secs` 0.3, `h` -0.45 and `semi_saturation` 0.01, for a robot that would rather wait 0.2 s longer than
-/// turn to the wrong object (docs/EVALUATION.md, "The accurate preset").
+/// The accurate preset, `configs/accurate.toml` as shipped: the recommended preset with `tau_secs` 0.25, `h`
+/// -0.42 and `semi_saturation` 0.03, for a robot that would rather wait 0.1 s longer in gazing than turn to the
+/// wrong object (docs/EVALUATION.md, "The accurate preset").
 pub fn accurate() -> RecognizerConfig {
     // The shipped file; orr-core's tests parse it too.
     RecognizerConfig::from_toml_str(include_str!("../../../configs/accurate.toml"))

@@ -92,6 +92,13 @@ impl PyRecognizerConfig {
         self.0.cue_timeout_secs
     }
 
+    /// A modality's latest cue drives the field for at most this long without a newer one, seconds of tick time
+    /// from the first tick it was the latest at (the person stays tracked until ``cue_timeout``).
+    #[getter]
+    fn cue_hold(&self) -> f64 {
+        self.0.cue_hold_secs
+    }
+
     /// At most this many persons are tracked at once.
     #[getter]
     fn max_persons(&self) -> usize {

@@ -26,6 +26,12 @@ def test_paper_preset() -> None:
     assert c.n_consecutive == 3
     assert c.field_params == orr.FieldParams.paper()
     assert c.max_persons >= 1 and c.cue_timeout > 0
+    # The paper holds a cue until its timeout; the default drives the field with it for 0.1 s.
+    assert c.cue_hold == c.cue_timeout == 1.0
+    assert orr.RecognizerConfig().cue_hold == 0.1
+    assert orr.RecognizerConfig().with_settings({"cue_hold_secs": 0.3}).cue_hold == 0.3
+    with pytest.raises(orr.ConfigError, match="cue_hold_secs"):
+        orr.RecognizerConfig().with_settings({"cue_hold_secs": -1.0})
 
 
 def test_toml_round_trips() -> None:
@@ -99,8 +105,8 @@ def test_with_settings_changes_the_named_keys_and_nothing_else() -> None:
     path = Path(__file__).resolve().parents[3] / "configs" / "recommended.toml"
     text = path.read_text()
     for old, new in [
-        ("h = -0.42 ", "h = -0.5 "),
-        ("tau_secs = 0.25 ", "tau_secs = 1.0 "),
+        ("h = -0.38 ", "h = -0.5 "),
+        ("tau_secs = 0.26 ", "tau_secs = 1.0 "),
         ('cues_per_tick = "all"', 'cues_per_tick = "latest"'),
         ("variance_m2 = 0.06            # CHANGED (Table I 0.03", "variance_m2 = 0.03            # (Table I 0.03"),
         ("rest_target_m = [1.0, 1.25, 0.4]", "rest_target_m = [1.0, 1.2, 0.5]"),
@@ -112,8 +118,8 @@ def test_with_settings_changes_the_named_keys_and_nothing_else() -> None:
     # Everything not named is the base's: setting the keys back gives the base again.
     assert c.with_settings(
         {
-            "field.h": -0.42,
-            "field.tau_secs": 0.25,
+            "field.h": -0.38,
+            "field.tau_secs": 0.26,
             "cues_per_tick": "all",
             "modalities[0].variance_m2": 0.06,
             "rest_target_m": [1.0, 1.25, 0.4],
@@ -142,7 +148,7 @@ def test_with_settings_names_a_bad_key_a_bad_type_and_a_broken_rule() -> None:
 def test_the_accurate_preset_file_names_only_what_it_changes() -> None:
     path = Path(__file__).resolve().parents[3] / "configs" / "accurate.toml"
     accurate = orr.RecognizerConfig.from_toml(path)
-    keys = {"field.tau_secs": 0.3, "field.h": -0.45, "attention.semi_saturation": 0.01}
+    keys = {"field.tau_secs": 0.25, "field.h": -0.42, "attention.semi_saturation": 0.03}
     assert accurate == orr.RecognizerConfig().with_settings(keys) != orr.RecognizerConfig()
     # A nested table given in part keeps the default's other keys (not the paper's).
     partial = orr.RecognizerConfig.from_toml_str("[recognizer.field]\nh = -0.5\n")

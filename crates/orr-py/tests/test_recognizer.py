@@ -75,6 +75,20 @@ def test_a_cue_holds_until_it_times_out() -> None:
     assert states[-1] == "idle"
 
 
+def test_the_default_drives_the_field_with_a_cue_for_its_hold_and_tracks_the_person_until_the_timeout() -> None:
+    rec = recognizer(orr.RecognizerConfig())
+    rec.observe_pointing(x=0.5, y=0.5)
+    driven, states = [], []
+    for _ in range(12):
+        states.append(rec.step().state)
+        stimulus = rec.attention()
+        assert stimulus is not None
+        driven.append(bool(stimulus.max() > 0.0))
+    hold_ticks = round(rec.config.cue_hold / rec.config.dt) + 1
+    assert driven == [k < hold_ticks for k in range(12)] and hold_ticks == 2
+    assert "idle" not in states[:9] and states[-1] == "idle"
+
+
 def test_step_all_reports_each_person_by_id() -> None:
     rec = recognizer()
     for _ in range(10):

@@ -90,6 +90,8 @@ fn settings_change_dotted_keys_and_are_validated_like_a_file() {
     assert!(matches!(&err, ConfigError::Parse(m) if m.contains("field.h = minus one")), "{err:?}");
     let err = base.with_settings([("cues_per_tick", "\"some\"")]).unwrap_err();
     assert!(matches!(&err, ConfigError::Parse(m) if m.contains("some")), "{err:?}");
+    let err = base.with_settings([("cue_hold_secs", "-0.1")]).unwrap_err();
+    assert_eq!(err.to_string(), "recognizer.cue_hold_secs must be finite and >= 0 s, got -0.1");
     let err = base.with_settings([("field.tau_secs", "-1")]).unwrap_err();
     assert_eq!(err.to_string(), "recognizer.field.tau_secs: tau_secs must be finite and > 0 s, got -1");
 }
@@ -100,7 +102,7 @@ fn a_key_left_out_at_any_depth_is_the_default_presets() {
     // One key of a nested table: the table's other keys are the default's, not the paper's.
     let c = RecognizerConfig::from_toml_str("[recognizer.field]\nh = -0.5\n").unwrap();
     assert_eq!(c, d.with_settings([("field.h", "-0.5")]).unwrap());
-    assert_eq!((c.field.c_mem, c.field.mem_gate_stimulus, c.field.tau_secs), (-6.0, 1.0, 0.25));
+    assert_eq!((c.field.c_mem, c.field.mem_gate_stimulus, c.field.tau_secs), (-6.0, 1.0, 0.26));
     let c = RecognizerConfig::from_toml_str("[recognizer.attention]\nsemi_saturation = 0.2\n").unwrap();
     assert_eq!(c.attention.normalization, orr_core::Normalization::Divisive);
     // A list of modalities replaces the default's list; a kernel table replaces the default's kernel.
@@ -123,7 +125,7 @@ fn the_shipped_accurate_preset_is_the_default_with_three_keys_changed() {
     let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../configs/accurate.toml")).unwrap();
     let accurate = RecognizerConfig::from_toml_str(&text).unwrap();
     let expected = RecognizerConfig::default()
-        .with_settings([("field.tau_secs", "0.3"), ("field.h", "-0.45"), ("attention.semi_saturation", "0.01")])
+        .with_settings([("field.tau_secs", "0.25"), ("field.h", "-0.42"), ("attention.semi_saturation", "0.03")])
         .unwrap();
     assert_eq!(accurate, expected);
     assert_ne!(accurate, RecognizerConfig::default());

@@ -123,3 +123,49 @@ fn cues_waiting_for_a_tick_expire_with_the_timeout() {
     assert_eq!(referents[0].state, orr_core::State::Idle);
     assert!(rec.attention(0).unwrap().iter().all(|&s| s == 0.0));
 }
+
+#[test]
+fn a_cue_drives_for_the_hold_then_its_person_stays_tracked_until_the_timeout() {
+    // One cue stamped at 0.05 s, ticks every 0.1 s: it drives the first tick it is the latest at and every step
+    // that begins less than `cue_hold_secs` after it; the person stays tracked while it is within the 1 s timeout.
+    // A hold equal to the timeout (the paper preset's) never binds first.
+    for (hold_secs, driven) in [(0.0, 1), (0.1, 2), (0.35, 5), (1.0, 10)] {
+        let mut config = RecognizerConfig::paper();
+        config.cue_hold_secs = hold_secs;
+        let mut rec = Recognizer::new(config).unwrap();
+        rec.set_objects(&[Object::new(1, 0.525, 0.525, 0.04)]).unwrap();
+        rec.observe(Cue::point(GAZE, 0.525, 0.525).at(50_000_000)).unwrap();
+        let ticks: Vec<(bool, orr_core::State)> = (1..=12)
+            .map(|k| {
+                let state = rec.step_at(k * 100_000_000).unwrap()[0].state;
+                (rec.attention(0).unwrap().iter().any(|&s| s > 0.0), state)
+            })
+            .collect();
+        let drives: Vec<bool> = ticks.iter().map(|t| t.0).collect();
+        assert_eq!(drives, (0..12).map(|k| k < driven).collect::<Vec<_>>(), "hold {hold_secs} s");
+        let idle: Vec<bool> = ticks.iter().map(|t| t.1 == orr_core::State::Idle).collect();
+        assert_eq!(idle, (0..12).map(|k| k >= 10).collect::<Vec<_>>(), "hold {hold_secs} s: {ticks:?}");
+    }
+    // A newer cue starts its own hold: frames at 10 Hz drive every tick.
+    let mut config = RecognizerConfig::paper();
+    config.cue_hold_secs = 0.0;
+    let mut rec = Recognizer::new(config).unwrap();
+    rec.set_objects(&[Object::new(1, 0.525, 0.525, 0.04)]).unwrap();
+    for k in 1..=12 {
+        rec.observe(Cue::point(GAZE, 0.525, 0.525).at(k * 100_000_000 - 50_000_000)).unwrap();
+        rec.step_at(k * 100_000_000).unwrap();
+        assert!(rec.attention(0).unwrap().iter().any(|&s| s > 0.0), "tick {k}");
+    }
+    // Steps of any length (event-driven ticks): a step that begins within the hold of the cue's first tick is
+    // driven for its whole length, the next one is not.
+    let mut rec = Recognizer::new(RecognizerConfig::default()).unwrap();
+    rec.set_objects(&[Object::new(1, 0.525, 0.525, 0.04)]).unwrap();
+    rec.observe(Cue::point(GAZE, 0.525, 0.525).at(10_000_000)).unwrap();
+    let driven = |rec: &Recognizer| rec.attention(0).unwrap().iter().any(|&s| s > 0.0);
+    rec.step_for(20_000_000, 0.01).unwrap();
+    assert!(driven(&rec), "the first tick");
+    rec.step_for(150_000_000, 0.13).unwrap();
+    assert!(driven(&rec), "a 0.13 s step from the first tick");
+    let state = rec.step_for(280_000_000, 0.13).unwrap()[0].state;
+    assert!(!driven(&rec) && state != orr_core::State::Idle, "a step from 0.13 s after it: {state:?}");
+}

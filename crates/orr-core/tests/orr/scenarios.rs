@@ -25,15 +25,15 @@ fn recognizer_with(config: RecognizerConfig, low_sparsity: bool) -> Recognizer {
 
 /// The presets the behavioural scenarios hold for: name, config, and the ticks within which steady pointing is
 /// recognised: the paper's fast field (tau 0.2 s, n = 3) in 5; the recommended one (the default) in 5, its field
-/// (tau 0.25 s) rising from a lower resting level (h -0.42) to threshold in about half a second on clean cues;
-/// the accurate one (`configs/accurate.toml`: tau 0.3 s, h -0.45) in 9.
+/// (tau 0.26 s) rising from a lower resting level (h -0.38) to threshold in under half a second on clean cues;
+/// the accurate one (`configs/accurate.toml`: tau 0.25 s, h -0.42) in 6.
 fn presets() -> [(&'static str, RecognizerConfig, usize); 3] {
     let accurate =
         std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../configs/accurate.toml")).unwrap();
     [
         ("paper", RecognizerConfig::paper(), 5),
         ("default", RecognizerConfig::default(), 5),
-        ("accurate", RecognizerConfig::from_toml_str(&accurate).unwrap(), 9),
+        ("accurate", RecognizerConfig::from_toml_str(&accurate).unwrap(), 6),
     ]
 }
 
@@ -197,7 +197,8 @@ fn no_cue_gives_idle_and_cues_time_out() {
     assert!(rec.step().is_empty(), "nobody has been seen");
     let a = centre(&rec, 1);
     ticks_to_recognise(&mut rec, &[(POINTING, a)], 1, 10).unwrap();
-    // The last cue holds until the timeout (1 s), then the person is idle.
+    // The last cue drives the field for the 0.1 s hold, but the person stays tracked and the object recognised
+    // until the cue is older than the timeout (1 s); then the person is idle.
     let states: Vec<State> = (0..15).map(|_| rec.step()[0].state).collect();
     assert_eq!(states[..9], [State::Recognized; 9], "{states:?}");
     assert_eq!(states[11..], [State::Idle; 4], "{states:?}");
