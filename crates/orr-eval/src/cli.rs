@@ -38,8 +38,10 @@ pub struct TryArgs {
     /// variant is the preset itself.
     #[arg(required = true)]
     pub variants: Vec<String>,
-    /// The preset the settings change.
-    #[arg(long, value_enum, default_value = "recommended")]
+    /// The preset the settings change: `recommended` (`RecognizerConfig::recommended()`, the default), `paper`
+    /// (`RecognizerConfig::paper()`, Table I), or a config file's path (e.g. `configs/accurate.toml`; its left-out
+    /// keys are the default's).
+    #[arg(long, default_value = "recommended", value_parser = parse_base)]
     pub base: Base,
     /// Trials per condition for the first reference.
     #[arg(long, default_value_t = 200)]
@@ -67,13 +69,24 @@ pub struct TryArgs {
     pub baselines: bool,
 }
 
-/// A field preset.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+/// A field preset for `try`.
+#[derive(Debug, Clone, PartialEq, Eq)]
 pub enum Base {
     /// `RecognizerConfig::recommended()`, the default.
     Recommended,
     /// `RecognizerConfig::paper()`, Table I.
     Paper,
+    /// A config file (its `[recognizer]` table).
+    File(std::path::PathBuf),
+}
+
+fn parse_base(text: &str) -> Result<Base, String> {
+    Ok(match text {
+        "recommended" => Base::Recommended,
+        "paper" => Base::Paper,
+        "" => return Err("expected `recommended`, `paper` or a config file's path".into()),
+        path => Base::File(path.into()),
+    })
 }
 
 /// Options of `switching`.

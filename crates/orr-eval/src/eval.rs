@@ -17,8 +17,15 @@ pub const TICK_SECS: f64 = 0.1;
 /// Bootstrap resamples per interval.
 pub const BOOTSTRAP_RESAMPLES: usize = 1000;
 
-/// Seed of the bootstrap streams (each method and condition gets its own stream from it).
+/// Seed of the bootstrap streams (each method and condition gets its own stream from it, keyed by the method's
+/// name, so a method's intervals do not depend on which other methods run beside it).
 pub const BOOTSTRAP_SEED: u64 = 0x0ba5_eba1;
+
+/// The bootstrap seed of a method's cell in condition `c`: FNV-1a of its name, mixed with the condition.
+fn cell_seed(name: &str, c: usize) -> u64 {
+    let fnv = name.bytes().fold(0xcbf2_9ce4_8422_2325_u64, |h, b| (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3));
+    BOOTSTRAP_SEED ^ (fnv ^ c as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15)
+}
 
 /// The paper's Table II success rates in percent, groups A and B, in [`conditions`] order.
 pub const PAPER_TABLE_II: [(f64, f64); 4] = [(93.33, 100.0), (20.0, 50.0), (86.67, 100.0), (66.67, 41.67)];
@@ -362,8 +369,9 @@ fn evaluate_references(
                 .flatten()
                 .copied()
                 .collect();
-            let cell_seed = BOOTSTRAP_SEED ^ ((m as u64) << 8 | c as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15);
-            cells.push(Cell::new(spec.name(), c, &outcomes, cell_seed));
+            let name = spec.name();
+            let seed = cell_seed(&name, c);
+            cells.push(Cell::new(name, c, &outcomes, seed));
         }
     }
     Ok(Evaluation { trials, seed, methods: methods.iter().map(MethodSpec::name).collect(), cells })

@@ -195,9 +195,15 @@ fn run_sweep(args: &RunArgs) -> Result<()> {
 }
 
 fn run_try(args: &TryArgs) -> Result<()> {
-    let (base, base_name) = match args.base {
-        Base::Recommended => (orr_core::RecognizerConfig::recommended(), "recommended"),
-        Base::Paper => (orr_core::RecognizerConfig::paper(), "paper"),
+    let (base, base_name) = match &args.base {
+        Base::Recommended => (orr_core::RecognizerConfig::recommended(), "recommended".to_owned()),
+        Base::Paper => (orr_core::RecognizerConfig::paper(), "paper".to_owned()),
+        Base::File(path) => {
+            let text = std::fs::read_to_string(path).with_context(|| format!("--base {}", path.display()))?;
+            let config = orr_core::RecognizerConfig::from_toml_str(&text)
+                .with_context(|| format!("--base {}", path.display()))?;
+            (config, path.display().to_string())
+        }
     };
     let mut methods = Vec::with_capacity(args.variants.len());
     for text in &args.variants {

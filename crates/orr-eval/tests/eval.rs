@@ -291,6 +291,22 @@ fn family_members_differ_and_held_out_people_are_other_people() {
 }
 
 #[test]
+fn a_methods_intervals_do_not_depend_on_the_methods_beside_it() {
+    use orr_eval::Population;
+    let nearest = MethodSpec::Nearest(BaselineConfig::default());
+    let run = |methods: &[MethodSpec]| {
+        orr_eval::evaluate_on(&Population::family(4, 1), methods, 40, 1, &ProgressBar::hidden()).unwrap()
+    };
+    let alone = run(std::slice::from_ref(&nearest));
+    let second = run(&[MethodSpec::Bayes(BayesConfig::default()), nearest]);
+    for c in 0..4 {
+        let (a, b) = (alone.cell(0, c).unwrap(), second.cell(1, c).unwrap());
+        assert_eq!(a, b, "condition {c}: the same outcomes, the same bootstrap intervals");
+        assert!(a.ttr_median.is_some_and(|e| e.lo <= e.value && e.value <= e.hi), "{:?}", a.ttr_median);
+    }
+}
+
+#[test]
 fn score_switch_counts_the_first_new_recognition_not_the_held_one() {
     // Ticks at 0.1 .. 1.0 s; object 5 is held from before the switch's onset at 0.3 s.
     let t = timeline(&[Some(5), Some(5), Some(5), Some(5), Some(2), Some(1), Some(1), Some(1), Some(1), Some(1)]);
@@ -399,6 +415,22 @@ fn command_smoke_try_compares_variants_of_the_preset_and_names_a_bad_key() {
         out.stdout,
         "seeded"
     );
+    // A config file as the base: the accurate preset's file is the default with three keys changed.
+    let accurate = concat!(env!("CARGO_MANIFEST_DIR"), "/../../configs/accurate.toml");
+    let from_file = try_(&["--base", accurate, "file: field.c_glob=0"]);
+    assert!(from_file.status.success(), "{}", String::from_utf8_lossy(&from_file.stderr));
+    let same = try_(&["same: field.tau_secs=0.25 field.h=-0.42 attention.semi_saturation=0.03"]);
+    let row = |out: &std::process::Output| {
+        String::from_utf8_lossy(&out.stdout)
+            .lines()
+            .find(|l| l.starts_with("| ") && !l.starts_with("| method"))
+            .map(|l| l.split_once(" | ").unwrap().1.to_owned())
+    };
+    assert_eq!(row(&from_file), row(&same), "the file's preset is the default with its keys");
+    assert!(String::from_utf8_lossy(&from_file.stdout).contains(&format!("try --base {accurate} ")));
+    let missing = try_(&["--base", "/nonexistent.toml", ""]);
+    assert!(!missing.status.success());
+    assert!(String::from_utf8_lossy(&missing.stderr).contains("/nonexistent.toml"));
     let out = try_(&["field.bogus=1"]);
     assert!(!out.status.success());
     assert!(
