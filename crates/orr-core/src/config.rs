@@ -197,7 +197,8 @@ pub struct RecognizerConfig {
     /// it (0.1 s at 0.1 s ticks: that tick and the next). After that the person stays tracked (and their
     /// recognition held) until `cue_timeout_secs`, but the cue no longer stimulates. Beyond the paper, which holds
     /// the latest cue until the timeout: at the paper preset's value (equal to the timeout) the timeout binds
-    /// first. 0 = each cue drives only the first tick it is the latest at.
+    /// first for every cue stamped at or before the tick that first takes it. 0 = each cue drives only the first
+    /// tick it is the latest at.
     pub cue_hold_secs: f64,
     /// Which of a modality's cues drive the field at a tick: its latest (the paper) or every one since the
     /// previous tick.

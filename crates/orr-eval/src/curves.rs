@@ -84,9 +84,8 @@ pub fn curve_methods() -> Vec<(String, String, bool, MethodSpec)> {
         for n in [1, 2, 3, 5, 8] {
             let b = BaselineConfig { n_consecutive: n, cue_timeout_secs: timeout };
             let d = b == base;
-            let setting = |what| match timeout == base.cue_timeout_secs {
-                true => format!("n {n}"),
-                false => format!("n {n}, {what} {timeout} s"),
+            let setting = |what| {
+                if timeout == base.cue_timeout_secs { format!("n {n}") } else { format!("n {n}, {what} {timeout} s") }
             };
             out.push(("nearest hit".into(), setting("timeout"), d, MethodSpec::Nearest(b)));
             out.push(("smallest angle".into(), setting("timeout"), d, MethodSpec::Angle(b)));
