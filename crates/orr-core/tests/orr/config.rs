@@ -122,8 +122,7 @@ fn a_key_left_out_at_any_depth_is_the_default_presets() {
 
 #[test]
 fn the_shipped_accurate_preset_is_the_default_with_three_keys_changed() {
-    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../configs/accurate.toml")).unwrap();
-    let accurate = RecognizerConfig::from_toml_str(&text).unwrap();
+    let accurate = crate::accurate_preset();
     let expected = RecognizerConfig::default()
         .with_settings([("field.tau_secs", "0.25"), ("field.h", "-0.42"), ("attention.semi_saturation", "0.03")])
         .unwrap();

@@ -28,12 +28,10 @@ fn recognizer_with(config: RecognizerConfig, low_sparsity: bool) -> Recognizer {
 /// (tau 0.26 s) rising from a lower resting level (h -0.38) to threshold in under half a second on clean cues;
 /// the accurate one (`configs/accurate.toml`: tau 0.25 s, h -0.42) in 6.
 fn presets() -> [(&'static str, RecognizerConfig, usize); 3] {
-    let accurate =
-        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../configs/accurate.toml")).unwrap();
     [
         ("paper", RecognizerConfig::paper(), 5),
         ("default", RecognizerConfig::default(), 5),
-        ("accurate", RecognizerConfig::from_toml_str(&accurate).unwrap(), 6),
+        ("accurate", crate::accurate_preset(), 6),
     ]
 }
 
