@@ -199,6 +199,12 @@ pub struct RecognizerConfig {
     /// the latest cue until the timeout: at the paper preset's value (equal to the timeout) the timeout binds
     /// first for every cue stamped at or before the tick that first takes it. 0 = each cue drives only the first
     /// tick it is the latest at.
+    ///
+    /// A source slower than the hold plus one tick (below 5 Hz at the default's 0.1 s and 0.1 s ticks) would leave
+    /// steps undriven between its frames; for it the hold stretches to its frame period less one tick, so each
+    /// frame drives until the next is due. The period is the shortest of the last 8 intervals between the person's
+    /// frames of that modality, hits and misses alike (dropped frames lengthen single intervals, not the
+    /// shortest), once there are two; an interval longer than `cue_timeout_secs` is a pause and does not count.
     pub cue_hold_secs: f64,
     /// Which of a modality's cues drive the field at a tick: its latest (the paper) or every one since the
     /// previous tick.

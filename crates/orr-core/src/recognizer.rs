@@ -44,7 +44,8 @@ pub enum Observation {
         /// Hit point y, metres (table frame).
         y_m: f64,
     },
-    /// The cue misses the table; the recogniser's state is untouched.
+    /// The cue misses the table; it changes nothing but the time of its person's latest frame of the modality (the
+    /// source's frame period stretches the hold, `cue_hold_secs`).
     Miss(Miss),
 }
 
@@ -234,6 +235,8 @@ struct Person {
     field: Field,
     /// Each modality's latest cue, while it is within the timeout.
     cues: Vec<Option<ActiveCue>>,
+    /// When each modality's frames arrive: the hold covers at least the source's frame period.
+    frames: Vec<FrameClock>,
     /// Each modality's cues since the previous tick (`CuesPerTick::All` only; at most [`MAX_CUES_PER_TICK`]).
     fresh: Vec<Vec<ActiveCue>>,
     stimulus: Vec<f32>,
@@ -439,7 +442,8 @@ impl Recognizer {
     /// person and modality or is older than `cue_timeout_secs`: [`Observation::Hit`] (with `cues_per_tick` all,
     /// every cue of a modality since the previous tick drives the next tick, each with its share of the weight).
     /// One that misses the table (a ray parallel to it or pointing away, a hit point beyond the margin) is an
-    /// ordinary outcome, not an error: [`Observation::Miss`], and the state is untouched.
+    /// ordinary outcome, not an error: [`Observation::Miss`]; it changes nothing but the time of the person's latest
+    /// frame of that modality (the hold covers at least the source's frame period, `cue_hold_secs`).
     ///
     /// # Errors
     /// [`CueError`] for malformed input (non-finite values, a zero direction, an unknown modality, a person beyond
@@ -476,7 +480,7 @@ impl Recognizer {
                 let ray = compensate_undershoot(&ray, self.config.rest_target_m, modality.undershoot_gain);
                 let hit = match ray.hit_table() {
                     Ok(hit) => hit,
-                    Err(miss) => return Ok(Observation::Miss(miss)),
+                    Err(miss) => return Ok(self.missed(&cue, miss)),
                 };
                 let derived = (modality.variance_mode == VarianceMode::Derived)
                     .then(|| derived_variance_m2(modality.angular_sigma_rad, &hit).max(modality.variance_m2));
@@ -487,7 +491,7 @@ impl Recognizer {
         let (w, d) = (self.grid.width_m(), self.grid.depth_m());
         // Written so that a NaN hit point (a ray whose hit overflowed) is off the table too.
         if !(x_m >= -margin && y_m >= -margin && x_m <= w + margin && y_m <= d + margin) {
-            return Ok(Observation::Miss(Miss::OffTable { x_m, y_m, margin_m: margin, width_m: w, depth_m: d }));
+            return Ok(self.missed(&cue, Miss::OffTable { x_m, y_m, margin_m: margin, width_m: w, depth_m: d }));
         }
         let variance_m2 = cue.variance_m2.or(derived).unwrap_or(modality.variance_m2);
         let weight = (modality.weight * f64::from(confidence)) as f32;
@@ -506,6 +510,7 @@ impl Recognizer {
                 Person {
                     field,
                     cues: vec![None; count],
+                    frames: vec![FrameClock::default(); count],
                     fresh: vec![Vec::new(); count],
                     stimulus: vec![0.0; self.grid.cells()],
                     candidate: None,
@@ -517,7 +522,9 @@ impl Recognizer {
                 },
             );
         }
+        let pause_ns = ns(self.config.cue_timeout_secs);
         if let Some(p) = self.persons.get_mut(&cue.person_id) {
+            p.frames[cue.modality].note(cue.stamp_ns, pause_ns);
             p.cues[cue.modality] = Some(active);
             if self.config.cues_per_tick == CuesPerTick::All {
                 let fresh = &mut p.fresh[cue.modality];
@@ -528,6 +535,15 @@ impl Recognizer {
             }
         }
         Ok(Observation::Hit { x_m, y_m })
+    }
+
+    /// A well-formed cue that missed the table: it changes nothing but its person's frame clock of the modality.
+    fn missed(&mut self, cue: &Cue, miss: Miss) -> Observation {
+        let pause_ns = ns(self.config.cue_timeout_secs);
+        if let Some(p) = self.persons.get_mut(&cue.person_id) {
+            p.frames[cue.modality].note(cue.stamp_ns, pause_ns);
+        }
+        Observation::Miss(miss)
     }
 
     /// Advances one tick of `dt_secs` and returns one referent per tracked person, by person id.
@@ -683,12 +699,16 @@ impl Recognizer {
         // The step runs from `start` to `now`: a cue drives it if it begins less than the hold after the first
         // tick the cue drove, so the cue covers at least `cue_hold_secs` of field time whatever the step lengths.
         let start = now_ns.saturating_sub(clock.dt_ns);
-        let holds = |c: &ActiveCue| c.held_since_ns.is_some_and(|since| start.saturating_sub(since) < clock.hold_ns);
+        let holds = |c: &ActiveCue, frames: &FrameClock| {
+            let hold_ns = clock.hold_ns.max(frames.period_ns().saturating_sub(clock.tick_ns));
+            c.held_since_ns.is_some_and(|since| start.saturating_sub(since) < hold_ns)
+        };
         // A modality's cues since the previous tick share its weight; without two or more, its latest drives the
-        // steps that begin within `cue_hold_secs` of the first tick it was the latest at.
-        let cues = p.cues.iter().zip(&p.fresh).flat_map(|(latest, fresh)| {
+        // steps that begin within the hold (`cue_hold_secs`, or the source's frame period if that is longer) of
+        // the first tick it was the latest at.
+        let cues = p.cues.iter().zip(&p.fresh).zip(&p.frames).flat_map(|((latest, fresh), frames)| {
             let (cues, share): (&[ActiveCue], f32) = match fresh.len() {
-                0 | 1 if latest.as_ref().is_some_and(holds) => (latest.as_slice(), 1.0),
+                0 | 1 if latest.as_ref().is_some_and(|c| holds(c, frames)) => (latest.as_slice(), 1.0),
                 0 | 1 => (&[], 1.0),
                 k => (fresh.as_slice(), 1.0 / k as f32),
             };
@@ -743,9 +763,57 @@ struct TickClock {
     clarify_ns: i64,
 }
 
+/// Seconds as whole nanoseconds.
+fn ns(secs: f64) -> i64 {
+    (secs * 1e9).round() as i64
+}
+
+/// How many of a modality's latest frame intervals [`FrameClock`] keeps.
+const FRAME_INTERVALS: usize = 8;
+
+/// How many intervals [`FrameClock`] needs before it names a period.
+const MIN_FRAME_INTERVALS: usize = 2;
+
+/// When a person's frames of one modality arrive, hits and misses alike: the shortest of the last
+/// [`FRAME_INTERVALS`] intervals between them is the source's frame period. The shortest, so that dropped frames
+/// (which lengthen single intervals) do not stretch it; an interval longer than the cue timeout is a pause, not
+/// counted.
+#[derive(Debug, Clone, Default)]
+struct FrameClock {
+    last_ns: Option<i64>,
+    /// The latest intervals, nanoseconds; 0 = none yet.
+    intervals: [i64; FRAME_INTERVALS],
+    next: usize,
+}
+
+impl FrameClock {
+    /// A frame stamped `stamp_ns`; one stamped at or before the previous frame does not move the clock.
+    fn note(&mut self, stamp_ns: i64, pause_ns: i64) {
+        if let Some(last) = self.last_ns {
+            let interval = stamp_ns.saturating_sub(last);
+            if interval <= 0 {
+                return;
+            }
+            if interval <= pause_ns {
+                self.intervals[self.next] = interval;
+                self.next = (self.next + 1) % FRAME_INTERVALS;
+            }
+        }
+        self.last_ns = Some(stamp_ns);
+    }
+
+    /// The source's frame period, nanoseconds (0 before [`MIN_FRAME_INTERVALS`] intervals).
+    fn period_ns(&self) -> i64 {
+        let known = || self.intervals.iter().copied().filter(|&i| i > 0);
+        if known().count() < MIN_FRAME_INTERVALS {
+            return 0;
+        }
+        known().min().unwrap_or(0)
+    }
+}
+
 impl TickClock {
     fn new(config: &RecognizerConfig, dt_secs: f64) -> Self {
-        let ns = |secs: f64| (secs * 1e9).round() as i64;
         Self {
             timeout_ns: ns(config.cue_timeout_secs),
             hold_ns: ns(config.cue_hold_secs),

@@ -93,7 +93,8 @@ impl PyRecognizerConfig {
     }
 
     /// A modality's latest cue drives the field for at most this long without a newer one, seconds of tick time
-    /// from the first tick it was the latest at (the person stays tracked until ``cue_timeout``).
+    /// from the first tick it was the latest at (the person stays tracked until ``cue_timeout``); from a source
+    /// slower than the hold plus one tick, until its next frame is due.
     #[getter]
     fn cue_hold(&self) -> f64 {
         self.0.cue_hold_secs

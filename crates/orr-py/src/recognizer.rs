@@ -20,7 +20,9 @@ use crate::referent::PyReferent;
 ///
 /// The `observe_*` methods return the hit point `(x, y)` on the table in metres, or `None` when the cue misses
 /// the table (a ray pointing away from it or parallel to it, a hit point farther off it than the margin): an
-/// ordinary outcome, not an error, which changes nothing. `last_miss` then names the reason. Malformed input
+/// ordinary outcome, not an error, which changes nothing but the time of the person's latest frame of that
+/// modality (a slow source's frames drive the field until the next is due; a miss is a frame of it). `last_miss`
+/// then names the reason. Malformed input
 /// (NaN, a zero direction, an unknown modality, a person beyond the bound) raises.
 #[pyclass(name = "Recognizer", module = "orr")]
 pub struct PyRecognizer {

@@ -89,6 +89,29 @@ def test_the_default_drives_the_field_with_a_cue_for_its_hold_and_tracks_the_per
     assert "idle" not in states[:9] and states[-1] == "idle"
 
 
+@pytest.mark.parametrize("hz", [10.0, 3.0, 2.0])
+def test_the_default_recognises_a_steady_source_slower_than_its_hold(hz: float) -> None:
+    # Clean frames on object 1 at `hz`, ticks every 0.1 s: the hold stretches to the source's frame period, so
+    # every tick from the third frame on is driven and the object is recognised (before the stretch a 3 Hz
+    # source never was).
+    rec = recognizer(orr.RecognizerConfig())
+    period_ns, next_ns, frames, driven, recognised = round(1e9 / hz), 0, 0, [], None
+    for k in range(1, 41):
+        now_ns = k * 100_000_000
+        while next_ns <= now_ns:
+            rec.observe_gaze(x=0.5, y=0.5, stamp_ns=next_ns)
+            next_ns, frames = next_ns + period_ns, frames + 1
+        ref = rec.step_at(now_ns)[0]
+        stimulus = rec.attention()
+        assert stimulus is not None
+        if frames > 2:
+            driven.append(bool(stimulus.max() > 0.0))
+        if recognised is None and ref.object_id is not None:
+            recognised = (ref.object_id, k)
+    assert all(driven), f"{hz} Hz: {driven}"
+    assert recognised is not None and recognised[0] == 1, f"{hz} Hz: {recognised}"
+
+
 def test_step_all_reports_each_person_by_id() -> None:
     rec = recognizer()
     for _ in range(10):

@@ -169,3 +169,54 @@ fn a_cue_drives_for_the_hold_then_its_person_stays_tracked_until_the_timeout() {
     let state = rec.step_for(280_000_000, 0.13).unwrap()[0].state;
     assert!(!driven(&rec) && state != orr_core::State::Idle, "a step from 0.13 s after it: {state:?}");
 }
+
+#[test]
+fn a_slow_source_drives_every_tick_and_a_fast_one_keeps_the_hold() {
+    // Frames of one gaze source at `hz`, each on the object, ticks every 0.1 s, the default (0.1 s hold): which
+    // ticks are driven, from the tick after the third frame on (by then the clock has seen two intervals).
+    let driven_ticks = |hz: f64, misses: bool| {
+        let mut rec = Recognizer::new(RecognizerConfig::default()).unwrap();
+        rec.set_objects(&[Object::new(1, 0.525, 0.525, 0.04)]).unwrap();
+        let period_ns = (1e9 / hz).round() as i64;
+        let (mut next_ns, mut frame, mut driven) = (5_000_000, 0, Vec::new());
+        for k in 1..=60 {
+            while next_ns <= k * 100_000_000 {
+                // With `misses`, every other frame after the first is a ray that misses the table (a look up).
+                let cue = if misses && frame % 2 == 1 {
+                    Cue::ray(GAZE, orr_core::Ray::new([0.5, -0.3, 1.2], [0.0, 1.0, 0.4]).unwrap())
+                } else {
+                    Cue::point(GAZE, 0.525, 0.525)
+                };
+                rec.observe(cue.at(next_ns)).unwrap();
+                (next_ns, frame) = (next_ns + period_ns, frame + 1);
+            }
+            rec.step_at(k * 100_000_000).unwrap();
+            if frame > 3 {
+                driven.push(rec.attention(0).unwrap().iter().any(|&s| s > 0.0));
+            }
+        }
+        driven
+    };
+    for hz in [10.0, 5.0, 3.0, 2.0, 1.2] {
+        let driven = driven_ticks(hz, false);
+        assert!(driven.iter().all(|&d| d), "{hz} Hz: every tick driven: {driven:?}");
+    }
+    // Each frame of a slow source drives until the next is due, and no longer: at 2 Hz with every other frame a
+    // miss, the field is driven half the time (a miss is a frame of the source, not a gap in it).
+    let driven = driven_ticks(2.0, true);
+    let share = driven.iter().filter(|&&d| d).count() as f64 / driven.len() as f64;
+    assert!((0.4..=0.6).contains(&share), "2 Hz, every other frame a miss: {share} of the ticks driven");
+    // A lone frame after a 15 Hz stream still drives only the hold (two ticks), not until the timeout.
+    let mut rec = Recognizer::new(RecognizerConfig::default()).unwrap();
+    rec.set_objects(&[Object::new(1, 0.525, 0.525, 0.04)]).unwrap();
+    for f in 0..15 {
+        rec.observe(Cue::point(GAZE, 0.525, 0.525).at(f * 66_666_667)).unwrap();
+    }
+    let drives: Vec<bool> = (10..16)
+        .map(|k| {
+            rec.step_at(k * 100_000_000).unwrap();
+            rec.attention(0).unwrap().iter().any(|&s| s > 0.0)
+        })
+        .collect();
+    assert_eq!(drives, [true, true, false, false, false, false], "the last frame at 0.93 s");
+}

@@ -321,7 +321,8 @@ class Recognizer:
         e.g. a person looking up at the robot), ``"ray_parallel"``, or ``"off_table"`` (the hit point is
         farther off the table than the config's margin); ``None`` when it hit (or raised)."""
     # The observe_* methods return the hit point (x, y) on the table in metres, or None when the cue
-    # misses the table (an ordinary outcome that changes nothing; ``last_miss`` names the reason).
+    # misses the table (an ordinary outcome that changes nothing but the time of the person's latest frame of that
+    # modality; ``last_miss`` names the reason).
     # Malformed input (NaN, a zero direction, an unknown modality, a person beyond the bound) raises.
     def observe_gaze(
         self,
