@@ -64,6 +64,11 @@ pub struct TryArgs {
     /// Use orr-sim's single calibrated person instead of the family.
     #[arg(long)]
     pub calibrated: bool,
+    /// A family of people from a TOML file instead of orr-sim's default ranges: `PersonFamily`'s keys
+    /// (`head_ratio = [0.5, 0.8]`, `max_bias_rad`, `noise_scale`, `drop_probability`, `glance_rate_hz`, `person_x_m`,
+    /// `person_y_m`), each left-out key at its default (docs/EVALUATION.md, "Other families").
+    #[arg(long, value_name = "FILE", conflicts_with = "calibrated")]
+    pub family: Option<PathBuf>,
     /// Also the baselines at their defaults.
     #[arg(long)]
     pub baselines: bool,
@@ -119,6 +124,12 @@ pub struct RunArgs {
     /// Use orr-sim's single calibrated person instead of the family (run, curves, switching).
     #[arg(long)]
     pub calibrated: bool,
+    /// A family of people from a TOML file instead of orr-sim's default ranges (run, curves, switching):
+    /// `PersonFamily`'s keys (`head_ratio = [0.5, 0.8]`, `max_bias_rad`, `noise_scale`, `drop_probability`,
+    /// `glance_rate_hz`, `person_x_m`, `person_y_m`), each left-out key at its default (docs/EVALUATION.md, "Other
+    /// families").
+    #[arg(long, value_name = "FILE", conflicts_with = "calibrated")]
+    pub family: Option<PathBuf>,
     /// Folder for the CSV, Markdown and PNG files.
     #[arg(long, default_value = "docs/eval")]
     pub out: PathBuf,

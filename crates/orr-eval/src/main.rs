@@ -12,7 +12,7 @@ use orr_eval::{
     MethodSpec, Population, curve_methods, curves, evaluate_on, evaluate_switching_on, plot, presets, report, sweep,
     sweep_tasks,
 };
-use orr_sim::PersonParams;
+use orr_sim::{PersonFamily, PersonParams};
 
 use crate::cli::{Base, Cli, Command, RunArgs, SwitchingArgs, TryArgs};
 
@@ -27,17 +27,39 @@ fn main() -> Result<()> {
     }
 }
 
-/// The population of `run` and `curves`, and its part of the command line that reproduces it.
-fn population(args: &RunArgs) -> (Population, String) {
-    population_of(args.calibrated, args.members, args.member_seed.unwrap_or(1))
+/// The population of `run`, `curves` and `switching`, and its part of the command line that reproduces it.
+fn population(args: &RunArgs) -> Result<(Population, String)> {
+    population_of(args.calibrated, args.family.as_deref(), args.members, args.member_seed.unwrap_or(1))
 }
 
-/// The calibrated person, or `members` family members drawn with `member_seed`, and the options that say so.
-fn population_of(calibrated: bool, members: usize, member_seed: u64) -> (Population, String) {
+/// The calibrated person, or `members` members drawn with `member_seed` of the default family or of the family in
+/// the file `family`, and the options that say so.
+fn population_of(
+    calibrated: bool,
+    family: Option<&Path>,
+    members: usize,
+    member_seed: u64,
+) -> Result<(Population, String)> {
     if calibrated {
-        return (Population::Person(PersonParams::default()), " --calibrated".into());
+        return Ok((Population::Person(PersonParams::default()), " --calibrated".into()));
     }
-    (Population::family(members, member_seed), format!(" --member-seed {member_seed} --members {members}"))
+    let mut who = format!(" --member-seed {member_seed} --members {members}");
+    let family = match family {
+        None => PersonFamily::default(),
+        Some(path) => {
+            who = format!(" --family {}{who}", path.display());
+            read_family(path).with_context(|| format!("--family {}", path.display()))?
+        }
+    };
+    Ok((Population::Family { family, members, member_seed }, who))
+}
+
+/// A `PersonFamily` from a TOML file: its keys at the top level, each left-out key at its default.
+fn read_family(path: &Path) -> Result<PersonFamily> {
+    let text = std::fs::read_to_string(path)?;
+    let family: PersonFamily = toml::from_str(&text)?;
+    family.validate()?;
+    Ok(family)
 }
 
 fn progress(total: u64, what: &str) -> ProgressBar {
@@ -67,8 +89,8 @@ fn run(args: &RunArgs) -> Result<()> {
     std::fs::create_dir_all(&args.out).with_context(|| format!("creating {}", args.out.display()))?;
     let methods = presets::compared_methods();
     let start = Instant::now();
+    let (population, who) = population(args)?;
     let bar = progress((trials * 4) as u64, "run");
-    let (population, who) = population(args);
     let eval = evaluate_on(&population, &methods, trials, seed, &bar)?;
     bar.finish_and_clear();
     let secs = start.elapsed().as_secs_f64();
@@ -107,8 +129,8 @@ fn run_curves(args: &RunArgs) -> Result<()> {
     let seed = args.seed.unwrap_or(1);
     std::fs::create_dir_all(&args.out).with_context(|| format!("creating {}", args.out.display()))?;
     let start = Instant::now();
+    let (population, who) = population(args)?;
     let bar = progress((trials * 4) as u64, "curves");
-    let (population, who) = population(args);
     let points = curves(&population, trials, seed, &bar)?;
     bar.finish_and_clear();
     let secs = start.elapsed().as_secs_f64();
@@ -143,8 +165,8 @@ fn run_switching(args: &SwitchingArgs) -> Result<()> {
     std::fs::create_dir_all(&args.out).with_context(|| format!("creating {}", args.out.display()))?;
     let methods = presets::compared_methods();
     let start = Instant::now();
+    let (population, who) = population(args)?;
     let bar = progress((trials * 4) as u64, "switching");
-    let (population, who) = population(args);
     let eval = evaluate_switching_on(&population, &methods, trials, references, seed, &bar)?;
     bar.finish_and_clear();
     let secs = start.elapsed().as_secs_f64();
@@ -170,6 +192,12 @@ fn run_switching(args: &SwitchingArgs) -> Result<()> {
 }
 
 fn run_sweep(args: &RunArgs) -> Result<()> {
+    if let Some(path) = &args.family {
+        anyhow::bail!(
+            "--family {}: sweep varies the calibrated person; a family runs with run, curves, switching or try",
+            path.display()
+        );
+    }
     let trials = args.trials.unwrap_or(200);
     let seed = args.seed.unwrap_or(2);
     std::fs::create_dir_all(&args.out).with_context(|| format!("creating {}", args.out.display()))?;
@@ -214,7 +242,7 @@ fn run_try(args: &TryArgs) -> Result<()> {
     if args.baselines {
         methods.extend(MethodSpec::baselines());
     }
-    let (population, who) = population_of(args.calibrated, args.members, args.member_seed);
+    let (population, who) = population_of(args.calibrated, args.family.as_deref(), args.members, args.member_seed)?;
     let start = Instant::now();
     let bar = progress((4 * (args.trials + args.switch_trials)) as u64, "try");
     let first = evaluate_on(&population, &methods, args.trials, args.seed, &bar)?;

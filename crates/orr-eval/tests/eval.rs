@@ -439,3 +439,46 @@ fn command_smoke_try_compares_variants_of_the_preset_and_names_a_bad_key() {
         String::from_utf8_lossy(&out.stderr)
     );
 }
+
+#[test]
+fn command_smoke_a_family_file_gives_its_people_and_a_bad_one_is_named() {
+    let dir = tempfile::tempdir().unwrap();
+    let try_ = |extra: &[&std::ffi::OsStr]| {
+        std::process::Command::new(env!("CARGO_BIN_EXE_orr-eval"))
+            .args(["try", "--trials", "6", "--switch-trials", "0", "--members", "3", "--baselines"])
+            .args(extra)
+            .arg("")
+            .output()
+            .unwrap()
+    };
+    let table = |out: &std::process::Output| {
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        String::from_utf8_lossy(&out.stdout).lines().filter(|l| l.starts_with("| ")).collect::<Vec<_>>().join("\n")
+    };
+    let default = try_(&[]);
+    // A file with no keys is the default family; a file with keys gives other people.
+    let empty = dir.path().join("empty.toml");
+    std::fs::write(&empty, "# nothing changed\n").unwrap();
+    let same = try_(&["--family".as_ref(), empty.as_os_str()]);
+    assert_eq!(table(&same), table(&default));
+    assert!(String::from_utf8_lossy(&same.stdout).contains(&format!("--family {} --member-seed", empty.display())));
+    let shipped = concat!(env!("CARGO_MANIFEST_DIR"), "/families/harsher.toml");
+    assert_ne!(table(&try_(&["--family".as_ref(), shipped.as_ref()])), table(&default));
+    // A bad file is named, with the key or the rule it breaks.
+    for (text, names) in [("head_ratio = [0.9, 0.5]\n", "head_ratio"), ("noise = [1, 2]\n", "noise")] {
+        let bad = dir.path().join("bad.toml");
+        std::fs::write(&bad, text).unwrap();
+        let out = try_(&["--family".as_ref(), bad.as_os_str()]);
+        assert!(!out.status.success(), "{text}");
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(stderr.contains(&bad.display().to_string()) && stderr.contains(names), "{text}: {stderr}");
+    }
+    let both = try_(&["--family".as_ref(), shipped.as_ref(), "--calibrated".as_ref()]);
+    assert!(!both.status.success(), "--family and --calibrated conflict");
+    let sweep = std::process::Command::new(env!("CARGO_BIN_EXE_orr-eval"))
+        .args(["sweep", "--trials", "1", "--family", shipped, "--out"])
+        .arg(dir.path())
+        .output()
+        .unwrap();
+    assert!(!sweep.status.success() && String::from_utf8_lossy(&sweep.stderr).contains("sweep varies the calibrated"));
+}
