@@ -22,8 +22,8 @@ use crate::referent::PyReferent;
 /// the table (a ray pointing away from it or parallel to it, a hit point farther off it than the margin): an
 /// ordinary outcome, not an error, which changes nothing but the time of the person's latest frame of that
 /// modality (a slow source's frames drive the field until the next is due; a miss is a frame of it). `last_miss`
-/// then names the reason. Malformed input
-/// (NaN, a zero direction, an unknown modality, a person beyond the bound) raises.
+/// then names the reason. Malformed input (NaN, a zero direction, an unknown modality, a person beyond the
+/// bound) raises.
 #[pyclass(name = "Recognizer", module = "orr")]
 pub struct PyRecognizer {
     rec: Recognizer,

@@ -173,7 +173,7 @@ fn a_cue_drives_for_the_hold_then_its_person_stays_tracked_until_the_timeout() {
 #[test]
 fn a_slow_source_drives_every_tick_and_a_fast_one_keeps_the_hold() {
     // Frames of one gaze source at `hz`, each on the object, ticks every 0.1 s, the default (0.1 s hold): which
-    // ticks are driven, from the tick after the third frame on (by then the clock has seen two intervals).
+    // ticks are driven, from the tick that takes the third frame on (the clock names a period from two intervals).
     let driven_ticks = |hz: f64, misses: bool| {
         let mut rec = Recognizer::new(RecognizerConfig::default()).unwrap();
         rec.set_objects(&[Object::new(1, 0.525, 0.525, 0.04)]).unwrap();
@@ -191,7 +191,7 @@ fn a_slow_source_drives_every_tick_and_a_fast_one_keeps_the_hold() {
                 (next_ns, frame) = (next_ns + period_ns, frame + 1);
             }
             rec.step_at(k * 100_000_000).unwrap();
-            if frame > 3 {
+            if frame > 2 {
                 driven.push(rec.attention(0).unwrap().iter().any(|&s| s > 0.0));
             }
         }
