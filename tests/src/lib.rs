@@ -544,6 +544,27 @@ pub fn iceoryx2_files_of(pids: &[u32]) -> Vec<String> {
     files
 }
 
+/// Whether `path` (one of [`iceoryx2_files_of`]) is a node that its process never finished creating: a node
+/// directory under iceoryx2's `nodes` folder with no monitor file beside it. iceoryx2 0.10 writes a node's details
+/// before its monitor (`NodeBuilder::create`: `create_node_details_storage`, then `create_token`), so a process
+/// SIGKILLed between the two leaves the directory, and its dead-node cleanup, which finds nodes by their monitor
+/// (`Node::list`: no monitor is `State::DoesNotExist`), never sees it. A few kilobytes on the file system, no shared
+/// memory; outside orr's reach without deleting iceoryx2's files by hand.
+pub fn is_half_created_node(path: &str) -> bool {
+    let path = Path::new(path);
+    let (Some(dir), Some(id)) = (path.parent(), path.file_name().and_then(|n| n.to_str())) else {
+        return false;
+    };
+    let monitor = format!("iox2_{id}.node_monitor");
+    path.is_dir()
+        && dir.file_name().is_some_and(|n| n == "nodes")
+        && !std::fs::read_dir(dir)
+            .into_iter()
+            .flatten()
+            .flatten()
+            .any(|e| e.file_name().to_string_lossy().starts_with(&monitor))
+}
+
 /// The iceoryx2 services whose name starts with `prefix` (as iceoryx2's service list has them).
 pub fn services_with_prefix(prefix: &str) -> Vec<String> {
     let mut names = Vec::new();
@@ -555,4 +576,27 @@ pub fn services_with_prefix(prefix: &str) -> Vec<String> {
         CallbackProgression::Continue
     });
     names
+}
+
+#[cfg(test)]
+mod tests {
+    use super::is_half_created_node;
+
+    #[test]
+    fn a_node_directory_without_its_monitor_is_half_created() {
+        let root = std::env::temp_dir().join(format!("orr-half-created-{}", std::process::id()));
+        let nodes = root.join("nodes");
+        for id in ["111", "222"] {
+            std::fs::create_dir_all(nodes.join(id)).unwrap();
+            std::fs::write(nodes.join(id).join("iox2_node.details"), "").unwrap();
+        }
+        std::fs::write(nodes.join("iox2_222.node_monitor"), "").unwrap();
+        let path = |id: &str| nodes.join(id).display().to_string();
+        assert!(is_half_created_node(&path("111")), "details only: half-created");
+        assert!(!is_half_created_node(&path("222")), "with its monitor: a node iceoryx2 can clean up");
+        assert!(!is_half_created_node(&nodes.join("iox2_222.node_monitor").display().to_string()), "a file");
+        std::fs::create_dir_all(root.join("services").join("333")).unwrap();
+        assert!(!is_half_created_node(&root.join("services").join("333").display().to_string()), "not under nodes");
+        std::fs::remove_dir_all(&root).unwrap();
+    }
 }

@@ -35,8 +35,8 @@ use std::time::{Duration, Instant};
 
 use orr_msgs::{Object, ObjectList, Referent, STATE_RECOGNIZED, Status};
 use orr_tests::{
-    Daemon, Peer, PeerProcess, iceoryx2_files_of, now_ns, percentile, run_cli, send_signal, services_with_prefix,
-    unique_prefix, wait_until,
+    Daemon, Peer, PeerProcess, iceoryx2_files_of, is_half_created_node, now_ns, percentile, run_cli, send_signal,
+    services_with_prefix, unique_prefix, wait_until,
 };
 use rand::{Rng as _, SeedableRng as _};
 use rand_chacha::ChaCha8Rng;
@@ -667,22 +667,28 @@ fn check_chaos(run: Run) {
     if files_while_running == 0 {
         problems.push("no iceoryx2 file of the run's processes was found while they ran".to_owned());
     }
+    // Nodes killed while iceoryx2 created them are left by iceoryx2 itself (`is_half_created_node`): counted and
+    // named in the summary, not a problem; every other file is.
+    let leftover =
+        || -> Vec<String> { iceoryx2_files_of(&pids).into_iter().filter(|f| !is_half_created_node(f)).collect() };
     let clean = wait_until(Duration::from_secs(10), || {
         orr_daemon::service::cleanup_dead_nodes();
-        iceoryx2_files_of(&pids).is_empty() && services_with_prefix(&prefix).is_empty()
+        leftover().is_empty() && services_with_prefix(&prefix).is_empty()
     });
     if !clean {
         problems.push(format!(
             "left after the run: files {:?}, services {:?}",
-            iceoryx2_files_of(&pids),
+            leftover(),
             services_with_prefix(&prefix)
         ));
     }
+    let half_created: Vec<String> = iceoryx2_files_of(&pids).into_iter().filter(|f| is_half_created_node(f)).collect();
 
     let ms: Vec<f64> = back_secs.iter().map(|s| s * 1e3).collect();
     eprintln!(
         "chaos {secs:.0} s {again}: {} daemon lives; kills {:?}, stops {:?}; {} referents and {} status samples seen \
-         ({} lives in them); {files_while_running} iceoryx2 files of its processes before the end, none after; recordings {complete} finished + {recovered} recovered ({never_recorded} lives killed before they opened one), {messages} messages ({named} object ids named, each in the list in force); recognition \
+         ({} lives in them); {files_while_running} iceoryx2 files of its processes before the end, none after but {} half-created nodes \
+         {half_created:?}; recordings {complete} finished + {recovered} recovered ({never_recorded} lives killed before they opened one), {messages} messages ({named} object ids named, each in the list in force); recognition \
          back after {} restarts: min {:.0} / p50 {:.0} / p90 {:.0} / max {:.0} ms; not measured: {not_measured:?}",
         lives.len(),
         faults.kills,
@@ -690,6 +696,7 @@ fn check_chaos(run: Run) {
         seen.referents.len(),
         seen.statuses.len(),
         by_life.len(),
+        half_created.len(),
         ms.len(),
         percentile(&ms, 0.0),
         percentile(&ms, 50.0),

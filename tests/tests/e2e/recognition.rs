@@ -38,6 +38,37 @@ fn a_pointed_at_object_is_recognised() {
 }
 
 #[test]
+fn a_sender_slower_than_the_cue_hold_is_recognised() {
+    // A perception pipeline at about 2 Hz (a frame every 0.48-0.5 s, the loop's 50 ms steps), slower than the
+    // default's 0.1 s hold plus a tick: each frame drives the field until the next is due (orr-core's frame
+    // clock), so the object is recognised. Without the clock 2 of every 5 ticks were driven, and it was not
+    // within the 20 s (checked).
+    let prefix = unique_prefix("slow");
+    let peer = Peer::new(&prefix);
+    let mut daemon = Daemon::start(&prefix, &[], &tmp_dir());
+    peer.wait_ready(&daemon);
+    peer.send_objects(three_objects(now_ns()));
+    let mut last_ns = i64::MIN;
+    let (ok, seen) = peer.drive_until(
+        TIMEOUT,
+        |t| {
+            (t.saturating_sub(last_ns) >= 480_000_000).then(|| {
+                last_ns = t;
+                Cue::point(t, 0, MODALITY_GAZE, 1.0, 0.5)
+            })
+        },
+        recognized(2),
+    );
+    assert!(
+        ok,
+        "object 2 not recognised from a 2 Hz sender; last referents {:?}\nlog:\n{}",
+        seen.iter().rev().take(3).collect::<Vec<_>>(),
+        daemon.log_text()
+    );
+    assert!(daemon.terminate().success());
+}
+
+#[test]
 fn referents_follow_a_switch_to_another_object() {
     let prefix = unique_prefix("switch");
     let peer = Peer::new(&prefix);
