@@ -683,12 +683,13 @@ fn check_chaos(run: Run) {
         ));
     }
     let half_created: Vec<String> = iceoryx2_files_of(&pids).into_iter().filter(|f| is_half_created_node(f)).collect();
+    let left_after = leftover().len();
 
     let ms: Vec<f64> = back_secs.iter().map(|s| s * 1e3).collect();
     eprintln!(
         "chaos {secs:.0} s {again}: {} daemon lives; kills {:?}, stops {:?}; {} referents and {} status samples seen \
-         ({} lives in them); {files_while_running} iceoryx2 files of its processes before the end, none after but {} half-created nodes \
-         {half_created:?}; recordings {complete} finished + {recovered} recovered ({never_recorded} lives killed before they opened one), {messages} messages ({named} object ids named, each in the list in force); recognition \
+         ({} lives in them); {files_while_running} iceoryx2 files of its processes before the end, {left_after} after (and {} \
+         half-created nodes {half_created:?}); recordings {complete} finished + {recovered} recovered ({never_recorded} lives killed before they opened one), {messages} messages ({named} object ids named, each in the list in force); recognition \
          back after {} restarts: min {:.0} / p50 {:.0} / p90 {:.0} / max {:.0} ms; not measured: {not_measured:?}",
         lives.len(),
         faults.kills,
