@@ -669,21 +669,18 @@ fn check_chaos(run: Run) {
     }
     // Nodes killed while iceoryx2 created them are left by iceoryx2 itself (`is_half_created_node`): counted and
     // named in the summary, not a problem; every other file is.
-    let leftover =
-        || -> Vec<String> { iceoryx2_files_of(&pids).into_iter().filter(|f| !is_half_created_node(f)).collect() };
+    let split = || -> (Vec<String>, Vec<String>) {
+        iceoryx2_files_of(&pids).into_iter().partition(|f| is_half_created_node(f))
+    };
     let clean = wait_until(Duration::from_secs(10), || {
         orr_daemon::service::cleanup_dead_nodes();
-        leftover().is_empty() && services_with_prefix(&prefix).is_empty()
+        split().1.is_empty() && services_with_prefix(&prefix).is_empty()
     });
+    let (half_created, left) = split();
     if !clean {
-        problems.push(format!(
-            "left after the run: files {:?}, services {:?}",
-            leftover(),
-            services_with_prefix(&prefix)
-        ));
+        problems.push(format!("left after the run: files {left:?}, services {:?}", services_with_prefix(&prefix)));
     }
-    let half_created: Vec<String> = iceoryx2_files_of(&pids).into_iter().filter(|f| is_half_created_node(f)).collect();
-    let left_after = leftover().len();
+    let left_after = left.len();
 
     let ms: Vec<f64> = back_secs.iter().map(|s| s * 1e3).collect();
     eprintln!(
