@@ -28,6 +28,10 @@ pub enum Command {
     /// Variants of a field preset, each with its settings changed, on the first reference and on switching:
     /// a Markdown table on stdout (no files). How presets are chosen; by default on the selection people.
     Try(TryArgs),
+    /// A reference that knows each movement's onset (the ground truth): how often the object nearest the mean of
+    /// the person's hits, or most of them, since the onset is the referenced one at fixed times after it
+    /// (Markdown and CSV into --out).
+    Bound(RunArgs),
 }
 
 /// Options of `try`.
@@ -108,23 +112,23 @@ pub struct SwitchingArgs {
 /// Options of every subcommand.
 #[derive(Debug, clap::Args)]
 pub struct RunArgs {
-    /// Trials per condition (default: 1000 for run, 200 for sweep, 300 for curves and switching).
+    /// Trials per condition (default: 1000 for run and bound, 200 for sweep, 300 for curves and switching).
     #[arg(long)]
     pub trials: Option<usize>,
-    /// Seed of the trials (default: 1 for run, curves and switching, 2 for sweep).
+    /// Seed of the trials (default: 1 for run, curves, switching and bound, 2 for sweep).
     #[arg(long)]
     pub seed: Option<u64>,
-    /// Seed of the family members who make the trials (run, curves, switching; default 1: the held-out people. Presets are
+    /// Seed of the family members who make the trials (run, curves, switching, bound; default 1: the held-out people. Presets are
     /// chosen with `--seed 2 --member-seed 2`).
     #[arg(long)]
     pub member_seed: Option<u64>,
-    /// How many family members take turns (run, curves, switching).
+    /// How many family members take turns (run, curves, switching, bound).
     #[arg(long, default_value_t = 20)]
     pub members: usize,
-    /// Use orr-sim's single calibrated person instead of the family (run, curves, switching).
+    /// Use orr-sim's single calibrated person instead of the family (run, curves, switching, bound).
     #[arg(long)]
     pub calibrated: bool,
-    /// A family of people from a TOML file instead of orr-sim's default ranges (run, curves, switching):
+    /// A family of people from a TOML file instead of orr-sim's default ranges (run, curves, switching, bound):
     /// `PersonFamily`'s keys (`head_ratio = [0.5, 0.8]`, `max_bias_rad`, `noise_scale`, `drop_probability`,
     /// `glance_rate_hz`, `person_x_m`, `person_y_m`), each left-out key at its default (docs/EVALUATION.md, "Other
     /// families").

@@ -247,7 +247,7 @@ impl Population {
         Population::Family { family: PersonFamily::default(), members, member_seed }
     }
 
-    fn validate(&self) -> Result<(), SimError> {
+    pub(crate) fn validate(&self) -> Result<(), SimError> {
         match self {
             Population::Person(p) => p.validate(),
             Population::Family { family, members, .. } => {
@@ -262,7 +262,7 @@ impl Population {
 
     /// The spec of trial `index` of `condition` seeded `seed`, referring to `references` random objects one after
     /// the other (the first is the same whatever the count).
-    fn trial_spec(&self, condition: &Condition, index: usize, seed: u64, references: usize) -> TrialSpec {
+    pub(crate) fn trial_spec(&self, condition: &Condition, index: usize, seed: u64, references: usize) -> TrialSpec {
         let trial = trial_seed(seed, index as u64);
         let mut spec = match self {
             Population::Person(p) => condition.trial_spec(p, trial),

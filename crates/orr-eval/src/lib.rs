@@ -18,6 +18,7 @@
 //! # Ok::<(), orr_eval::EvalError>(())
 //! ```
 
+mod bound;
 mod cues;
 mod curves;
 mod eval;
@@ -28,6 +29,7 @@ pub mod presets;
 pub mod report;
 mod sweep;
 
+pub use bound::{BOUND_STARTS_SECS, BOUND_TIMES_SECS, BoundPoint, Estimator, decide, onset_bound};
 pub use cues::{EvalCue, modality_index, scene_objects, table_cues, trial_inputs};
 pub use curves::{
     ACCURATE, CurvePoint, JUDGED, RECOMMENDED, SHORT_TIMEOUT_SECS, baseline_curves, best_within, curve_methods, curves,

@@ -1,4 +1,4 @@
-//! `orr-eval run` / `orr-eval curves` / `orr-eval switching` / `orr-eval sweep`: see docs/EVALUATION.md.
+//! `orr-eval run` / `curves` / `switching` / `sweep` / `try` / `bound`: see docs/EVALUATION.md.
 
 mod cli;
 
@@ -9,8 +9,8 @@ use anyhow::{Context, Result};
 use clap::Parser;
 use indicatif::{ProgressBar, ProgressStyle};
 use orr_eval::{
-    MethodSpec, Population, curve_methods, curves, evaluate_on, evaluate_switching_on, plot, presets, report, sweep,
-    sweep_tasks,
+    MethodSpec, Population, curve_methods, curves, evaluate_on, evaluate_switching_on, onset_bound, plot, presets, report,
+    sweep, sweep_tasks,
 };
 use orr_sim::{PersonFamily, PersonParams};
 
@@ -24,6 +24,7 @@ fn main() -> Result<()> {
         Command::Curves(args) => run_curves(&args),
         Command::Switching(args) => run_switching(&args),
         Command::Try(args) => run_try(&args),
+        Command::Bound(args) => run_bound(&args),
     }
 }
 
@@ -122,6 +123,30 @@ fn done(trials: usize, methods: usize, secs: f64, out: &Path) {
         rayon::current_num_threads(),
         out.display()
     );
+}
+
+fn run_bound(args: &RunArgs) -> Result<()> {
+    let trials = args.trials.unwrap_or(1000);
+    let seed = args.seed.unwrap_or(1);
+    std::fs::create_dir_all(&args.out).with_context(|| format!("creating {}", args.out.display()))?;
+    let start = Instant::now();
+    let (population, who) = population(args)?;
+    let bar = progress((trials * 4) as u64, "bound");
+    let points = onset_bound(&population, trials, seed, &bar)?;
+    bar.finish_and_clear();
+    let secs = start.elapsed().as_secs_f64();
+    let command = format!("cargo run --release -p orr-eval -- bound --trials {trials} --seed {seed}{who}");
+    let text = format!(
+        "First references decided once, at a fixed time after the movement's onset (which only the ground truth \
+         knows), from every table hit since the window's start: % whose object is the referenced one, {trials} \
+         trials per condition, seed {seed} (the trials of `run` with the same options):\n\n{}",
+        report::bound_table(&points)
+    );
+    println!("{text}");
+    write(&args.out, "bound.md", &format!("<!-- {command} -->\n\n{text}"))?;
+    write(&args.out, "bound.csv", &report::bound_csv(&points))?;
+    eprintln!("{} trials in {secs:.1} s; files in {}", trials * 4, args.out.display());
+    Ok(())
 }
 
 fn run_curves(args: &RunArgs) -> Result<()> {

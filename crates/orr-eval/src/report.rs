@@ -5,7 +5,7 @@ use std::fmt::Write as _;
 use orr_sim::conditions;
 
 use crate::{
-    CurvePoint, Estimate, Evaluation, JUDGED, PAPER_TABLE_II, Rate, Variant, baseline_curves, best_within,
+    BOUND_STARTS_SECS, BOUND_TIMES_SECS, BoundPoint, CurvePoint, Estimate, Estimator, Evaluation, JUDGED, PAPER_TABLE_II, Rate, Variant, baseline_curves, best_within,
     condition_label,
 };
 
@@ -287,6 +287,50 @@ pub fn curves_csv(points: &[CurvePoint]) -> String {
                 cell.wrong_prevented_per_trial,
             );
         }
+    }
+    s
+}
+
+/// The onset-knowing reference as a Markdown table: one row per condition, estimator and window start, one column
+/// per decision time, first recognised correct in percent.
+pub fn bound_table(points: &[BoundPoint]) -> String {
+    let mut s = String::from("| condition | estimator | window from (s after the onset) |");
+    for t in BOUND_TIMES_SECS {
+        let _ = write!(s, " {t:.1} s |");
+    }
+    s.push_str("\n|---|---|---|");
+    s.push_str(&"---|".repeat(BOUND_TIMES_SECS.len()));
+    s.push('\n');
+    for (c, cond) in conditions().iter().enumerate() {
+        for e in Estimator::ALL {
+            for start in BOUND_STARTS_SECS {
+                let _ = write!(s, "| {} | {} | {start:.1} |", condition_label(cond), e.label());
+                for p in points.iter().filter(|p| p.condition == c && p.estimator == e && p.start_secs == start) {
+                    let _ = write!(s, " {:.1} |", 100.0 * p.correct.p);
+                }
+                s.push('\n');
+            }
+        }
+    }
+    s
+}
+
+/// `bound.csv`: one row per condition, estimator, window start and decision time.
+pub fn bound_csv(points: &[BoundPoint]) -> String {
+    let mut s = String::from("condition,estimator,start_s,time_s,trials,correct,correct_lo,correct_hi\n");
+    for p in points {
+        let _ = writeln!(
+            s,
+            "{},{},{:.1},{:.1},{},{:.6},{:.6},{:.6}",
+            csv_field(&condition_label(&conditions()[p.condition])),
+            p.estimator.label(),
+            p.start_secs,
+            p.time_secs,
+            p.correct.n,
+            p.correct.p,
+            p.correct.lo,
+            p.correct.hi,
+        );
     }
     s
 }

@@ -482,3 +482,30 @@ fn command_smoke_a_family_file_gives_its_people_and_a_bad_one_is_named() {
         .unwrap();
     assert!(!sweep.status.success() && String::from_utf8_lossy(&sweep.stderr).contains("sweep varies the calibrated"));
 }
+
+#[test]
+fn command_smoke_bound_writes_its_table_and_csv_and_reads_the_family() {
+    let dir = tempfile::tempdir().unwrap();
+    let bound = |family: &str| {
+        let out_dir = dir.path().join(family);
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_orr-eval"))
+            .args(["bound", "--trials", "100", "--seed", "5", "--members", "5", "--family"])
+            .arg(format!("{}/families/{family}.toml", env!("CARGO_MANIFEST_DIR")))
+            .arg("--out")
+            .arg(&out_dir)
+            .output()
+            .unwrap();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let md = std::fs::read_to_string(out_dir.join("bound.md")).unwrap();
+        assert!(md.starts_with("<!-- cargo run --release -p orr-eval -- bound --trials 100 --seed 5 --family "), "{md}");
+        assert!(md.contains("| condition | estimator | window from (s after the onset) | 0.6 s |"));
+        assert_eq!(md.lines().filter(|l| l.starts_with("| high / gazing | mean hit |")).count(), 2);
+        let csv = std::fs::read_to_string(out_dir.join("bound.csv")).unwrap();
+        assert_eq!(csv.lines().count(), 1 + 4 * 2 * 2 * orr_eval::BOUND_TIMES_SECS.len());
+        let rates: Vec<f64> = csv.lines().skip(1).map(|l| l.split(',').nth(5).unwrap().parse().unwrap()).collect();
+        rates.iter().sum::<f64>() / rates.len() as f64
+    };
+    let (milder, harsher) = (bound("milder"), bound("harsher"));
+    // Milder people's hits name their object far more often than harsher people's.
+    assert!(milder > harsher + 0.15, "milder {milder}, harsher {harsher}");
+}
