@@ -317,6 +317,9 @@ impl RecognizerConfig {
     ///   whose input has left is released fast;
     /// - hit-point variances derived from each ray's length and incidence, gaze floored at 0.06 m^2 (the text's
     ///   "gaze is the broader one"), pointing at Table I's 0.06 m^2;
+    /// - pointing weighted 3 to gaze's 1 in the gesture map: the arm goes to the object, while the head makes only
+    ///   part of each gaze shift (the paper's own limitation, head direction is not gaze), so where both are
+    ///   seen the pointing hit should place the peak;
     /// - every cue since the previous tick drives the field (`cues_per_tick` all), not only each modality's
     ///   latest: at 15 Hz gaze a third of the frames were never used;
     /// - the clarification on: after 0.3 s of two objects close in evidence (ambiguity >= 0.6) the referent
@@ -336,6 +339,7 @@ impl RecognizerConfig {
         c.recognition.clarify_ambiguity = 0.6;
         c.cues_per_tick = CuesPerTick::All;
         c.modalities[GAZE].variance_m2 = 0.06;
+        c.modalities[POINTING].weight = 3.0;
         for m in &mut c.modalities {
             m.variance_mode = VarianceMode::Derived;
         }

@@ -170,7 +170,8 @@ mod tests {
 
     #[test]
     fn a_noiseless_person_is_always_found_and_a_noisy_one_better_with_a_longer_later_window() {
-        let noiseless = onset_bound(&Population::Person(PersonParams::noiseless()), 20, 3, &ProgressBar::hidden()).unwrap();
+        let noiseless =
+            onset_bound(&Population::Person(PersonParams::noiseless()), 20, 3, &ProgressBar::hidden()).unwrap();
         assert_eq!(noiseless.len(), 4 * 2 * 2 * BOUND_TIMES_SECS.len());
         // Before the onset a noiseless person looks at the robot and no ray meets the table: a window read from
         // the wrong time would decide nothing.

@@ -9,8 +9,8 @@ use anyhow::{Context, Result};
 use clap::Parser;
 use indicatif::{ProgressBar, ProgressStyle};
 use orr_eval::{
-    MethodSpec, Population, curve_methods, curves, evaluate_on, evaluate_switching_on, onset_bound, plot, presets, report,
-    sweep, sweep_tasks,
+    MethodSpec, Population, curve_methods, curves, evaluate_on, evaluate_switching_on, onset_bound, plot, presets,
+    report, sweep, sweep_tasks,
 };
 use orr_sim::{PersonFamily, PersonParams};
 

@@ -5,8 +5,8 @@ use std::fmt::Write as _;
 use orr_sim::conditions;
 
 use crate::{
-    BOUND_STARTS_SECS, BOUND_TIMES_SECS, BoundPoint, CurvePoint, Estimate, Estimator, Evaluation, JUDGED, PAPER_TABLE_II, Rate, Variant, baseline_curves, best_within,
-    condition_label,
+    BOUND_STARTS_SECS, BOUND_TIMES_SECS, BoundPoint, CurvePoint, Estimate, Estimator, Evaluation, JUDGED,
+    PAPER_TABLE_II, Rate, Variant, baseline_curves, best_within, condition_label,
 };
 
 fn pct(r: &Rate) -> String {

@@ -497,7 +497,10 @@ fn command_smoke_bound_writes_its_table_and_csv_and_reads_the_family() {
             .unwrap();
         assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
         let md = std::fs::read_to_string(out_dir.join("bound.md")).unwrap();
-        assert!(md.starts_with("<!-- cargo run --release -p orr-eval -- bound --trials 100 --seed 5 --family "), "{md}");
+        assert!(
+            md.starts_with("<!-- cargo run --release -p orr-eval -- bound --trials 100 --seed 5 --family "),
+            "{md}"
+        );
         assert!(md.contains("| condition | estimator | window from (s after the onset) | 0.6 s |"));
         assert_eq!(md.lines().filter(|l| l.starts_with("| high / gazing | mean hit |")).count(), 2);
         let csv = std::fs::read_to_string(out_dir.join("bound.csv")).unwrap();

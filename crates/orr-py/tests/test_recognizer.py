@@ -327,16 +327,17 @@ def test_camera_frame_rays_use_the_configured_transform() -> None:
 def test_the_default_asks_this_one_or_that_one_on_a_tie_and_not_on_a_clear_reference() -> None:
     left, right = orr.Object(1, 0.95, 0.45, 0.04), orr.Object(2, 1.10, 0.45, 0.04)
 
-    def run(gaze_x: float) -> list[orr.Referent]:
+    def run(x: float) -> list[orr.Referent]:
         rec = orr.Recognizer()  # the recommended preset asks after 0.3 s
         rec.set_objects([left, right])
         refs = []
         for _ in range(30):
-            rec.observe_pointing(x=0.95, y=0.45)
-            rec.observe_gaze(x=gaze_x, y=0.45)
+            rec.observe_pointing(x=x, y=0.45)
+            rec.observe_gaze(x=x, y=0.45)
             refs.append(rec.step())
         return refs
 
-    asked = [r.clarify for r in run(1.10) if r.clarify is not None]
+    # A tie: pointing and gaze both between the two objects.
+    asked = [r.clarify for r in run(1.025) if r.clarify is not None]
     assert asked and set(asked[0]) == {1, 2}, asked
     assert all(r.clarify is None for r in run(0.95))

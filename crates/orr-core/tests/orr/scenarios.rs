@@ -508,3 +508,27 @@ fn a_shifted_clock_keeps_every_cue_its_age_and_changes_nothing_else() {
     }
     assert_eq!(rec.referents()[0].state, State::Idle, "the cue timed out on the new clock too");
 }
+
+#[test]
+fn where_pointing_and_gaze_disagree_the_default_follows_the_pointing() {
+    // A person looking at one object while pointing at its neighbour: the head makes only part of a gaze shift,
+    // the arm goes to the object, so the default weighs pointing 3 to gaze's 1 (docs/MODEL.md).
+    let first_recognised = |config: &RecognizerConfig, gazed: u32, pointed: u32| {
+        let mut rec = recognizer_with(config.clone(), false);
+        let (gaze, pointing) = (centre(&rec, gazed), centre(&rec, pointed));
+        (0..20)
+            .map(|_| tick(&mut rec, &[(POINTING, pointing), (GAZE, gaze)]))
+            .find(|r| r.state == State::Recognized)
+            .and_then(|r| r.object_id)
+    };
+    let pairs = [(1, 2), (2, 1), (2, 3), (3, 2), (3, 4), (4, 3)];
+    let default = RecognizerConfig::default();
+    for (gazed, pointed) in pairs {
+        assert_eq!(first_recognised(&default, gazed, pointed), Some(pointed), "gaze at {gazed}, pointing at {pointed}");
+    }
+    // With equal weights the larger object of each pair wins, whichever cue is on it.
+    let mut equal = default.clone();
+    equal.modalities[POINTING].weight = 1.0;
+    let followed = pairs.iter().filter(|&&(g, p)| first_recognised(&equal, g, p) == Some(p)).count();
+    assert_eq!(followed, 3, "equal weights follow the pointing in half the pairs");
+}
