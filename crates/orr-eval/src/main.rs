@@ -84,18 +84,45 @@ fn plot_to(out: &Path, name: &str, f: impl FnOnce(&Path) -> Result<(), plot::Plo
     f(&path).map_err(|e| anyhow::anyhow!("plotting {}: {e}", path.display()))
 }
 
-fn run(args: &RunArgs) -> Result<()> {
-    let trials = args.trials.unwrap_or(1000);
+/// A simulation's result with what its report names: the trials per condition, the seed, the seconds it took and
+/// the command line that reproduces it.
+struct Simulated<T> {
+    result: T,
+    trials: usize,
+    seed: u64,
+    secs: f64,
+    command: String,
+}
+
+/// What `run`, `curves`, `switching` and `bound` share: the trials per condition (`default_trials` unless given) and
+/// the seed (1 unless given), the output folder made, the population, a progress bar over every trial while
+/// `work` runs, and the command line (`name`, then `extra` options, then the shared ones).
+fn simulate<T>(
+    args: &RunArgs,
+    name: &str,
+    extra: &str,
+    default_trials: usize,
+    work: impl FnOnce(&Population, usize, u64, &ProgressBar) -> Result<T, orr_eval::EvalError>,
+) -> Result<Simulated<T>> {
+    let trials = args.trials.unwrap_or(default_trials);
     let seed = args.seed.unwrap_or(1);
     std::fs::create_dir_all(&args.out).with_context(|| format!("creating {}", args.out.display()))?;
-    let methods = presets::compared_methods();
     let start = Instant::now();
     let (population, who) = population(args)?;
-    let bar = progress((trials * 4) as u64, "run");
-    let eval = evaluate_on(&population, &methods, trials, seed, &bar)?;
+    let bar = progress((trials * 4) as u64, name);
+    let result = work(&population, trials, seed, &bar)?;
     bar.finish_and_clear();
     let secs = start.elapsed().as_secs_f64();
-    let command = format!("cargo run --release -p orr-eval -- run --trials {trials} --seed {seed}{who}");
+    let command = format!("cargo run --release -p orr-eval -- {name}{extra} --trials {trials} --seed {seed}{who}");
+    Ok(Simulated { result, trials, seed, secs, command })
+}
+
+fn run(args: &RunArgs) -> Result<()> {
+    let methods = presets::compared_methods();
+    let Simulated { result: eval, trials, seed, secs, command } =
+        simulate(args, "run", "", 1000, |population, trials, seed, bar| {
+            evaluate_on(population, &methods, trials, seed, bar)
+        })?;
     let tables = format!(
         "First recognised correct, % [95 % Wilson CI], with the median time to recognition, {trials} trials per \
          condition, seed {seed}:\n\n{}\n\
@@ -126,16 +153,7 @@ fn done(trials: usize, methods: usize, secs: f64, out: &Path) {
 }
 
 fn run_bound(args: &RunArgs) -> Result<()> {
-    let trials = args.trials.unwrap_or(1000);
-    let seed = args.seed.unwrap_or(1);
-    std::fs::create_dir_all(&args.out).with_context(|| format!("creating {}", args.out.display()))?;
-    let start = Instant::now();
-    let (population, who) = population(args)?;
-    let bar = progress((trials * 4) as u64, "bound");
-    let points = onset_bound(&population, trials, seed, &bar)?;
-    bar.finish_and_clear();
-    let secs = start.elapsed().as_secs_f64();
-    let command = format!("cargo run --release -p orr-eval -- bound --trials {trials} --seed {seed}{who}");
+    let Simulated { result: points, trials, seed, secs, command } = simulate(args, "bound", "", 1000, onset_bound)?;
     let text = format!(
         "First references decided once, at a fixed time after the movement's onset (which only the ground truth \
          knows), from every table hit since the window's start: % whose object is the referenced one, {trials} \
@@ -150,16 +168,7 @@ fn run_bound(args: &RunArgs) -> Result<()> {
 }
 
 fn run_curves(args: &RunArgs) -> Result<()> {
-    let trials = args.trials.unwrap_or(300);
-    let seed = args.seed.unwrap_or(1);
-    std::fs::create_dir_all(&args.out).with_context(|| format!("creating {}", args.out.display()))?;
-    let start = Instant::now();
-    let (population, who) = population(args)?;
-    let bar = progress((trials * 4) as u64, "curves");
-    let points = curves(&population, trials, seed, &bar)?;
-    bar.finish_and_clear();
-    let secs = start.elapsed().as_secs_f64();
-    let command = format!("cargo run --release -p orr-eval -- curves --trials {trials} --seed {seed}{who}");
+    let Simulated { result: points, trials, seed, secs, command } = simulate(args, "curves", "", 300, curves)?;
     let text = format!(
         "The recommended and the accurate preset against every baseline's curve, {trials} trials per condition, seed {seed}:\n\n{}\n\
          Every setting (the method's default in bold):\n\n{}",
@@ -185,19 +194,12 @@ fn run_curves(args: &RunArgs) -> Result<()> {
 fn run_switching(args: &SwitchingArgs) -> Result<()> {
     let references = args.references;
     let args = &args.run;
-    let trials = args.trials.unwrap_or(300);
-    let seed = args.seed.unwrap_or(1);
-    std::fs::create_dir_all(&args.out).with_context(|| format!("creating {}", args.out.display()))?;
     let methods = presets::compared_methods();
-    let start = Instant::now();
-    let (population, who) = population(args)?;
-    let bar = progress((trials * 4) as u64, "switching");
-    let eval = evaluate_switching_on(&population, &methods, trials, references, seed, &bar)?;
-    bar.finish_and_clear();
-    let secs = start.elapsed().as_secs_f64();
-    let command = format!(
-        "cargo run --release -p orr-eval -- switching --references {references} --trials {trials} --seed {seed}{who}"
-    );
+    let extra = format!(" --references {references}");
+    let Simulated { result: eval, trials, seed, secs, command } =
+        simulate(args, "switching", &extra, 300, |population, trials, seed, bar| {
+            evaluate_switching_on(population, &methods, trials, references, seed, bar)
+        })?;
     let switches = trials * (references - 1);
     let text = format!(
         "Switching: {trials} trials per condition of {references} references each, seed {seed}; the {switches} \
