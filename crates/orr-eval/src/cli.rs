@@ -137,7 +137,8 @@ pub struct RunArgs {
     /// Folder for the CSV, Markdown and PNG files.
     #[arg(long, default_value = "docs/eval")]
     pub out: PathBuf,
-    /// Skip the PNG plots.
+    /// Skip the PNG plots (run, curves and sweep; switching and bound draw none, and accept it so that one set of
+    /// options serves every subcommand).
     #[arg(long)]
     pub no_plots: bool,
 }
